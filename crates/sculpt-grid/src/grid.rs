@@ -87,10 +87,17 @@ impl Grid {
     /// # Panics
     /// As [`Grid::new`].
     pub fn filled(rows: usize, cols: usize, occupancy: Occupancy) -> Grid {
-        assert!(rows > 0 && cols > 0, "a grid needs at least one row and one column");
+        assert!(
+            rows > 0 && cols > 0,
+            "a grid needs at least one row and one column"
+        );
         let n = rows.checked_mul(cols).filter(|&n| n <= MAX_CELLS);
         let n = n.expect("grid too large: rows * cols must fit in u32");
-        Grid { rows, cols, obstacle: vec![occupancy == Occupancy::Obstacle; n] }
+        Grid {
+            rows,
+            cols,
+            obstacle: vec![occupancy == Occupancy::Obstacle; n],
+        }
     }
 
     /// A grid whose cell `(row, col)` is `f(cell)`.
@@ -141,7 +148,8 @@ impl Grid {
     /// The linear index of `cell`, or `None` when it lies outside.
     #[inline]
     pub fn index(&self, cell: Cell) -> Option<CellIndex> {
-        self.contains(cell).then(|| CellIndex((cell.row * self.cols + cell.col) as u32))
+        self.contains(cell)
+            .then(|| CellIndex((cell.row * self.cols + cell.col) as u32))
     }
 
     /// The cell of a linear index.
@@ -151,7 +159,11 @@ impl Grid {
     #[inline]
     pub fn cell(&self, index: CellIndex) -> Cell {
         let i = index.get();
-        assert!(i < self.len(), "cell index {i} out of range for a grid of {} cells", self.len());
+        assert!(
+            i < self.len(),
+            "cell index {i} out of range for a grid of {} cells",
+            self.len()
+        );
         Cell::new(i / self.cols, i % self.cols)
     }
 
@@ -167,7 +179,11 @@ impl Grid {
     /// If `index` is out of range.
     #[inline]
     pub fn occupancy_at(&self, index: CellIndex) -> Occupancy {
-        if self.obstacle[index.get()] { Occupancy::Obstacle } else { Occupancy::Free }
+        if self.obstacle[index.get()] {
+            Occupancy::Obstacle
+        } else {
+            Occupancy::Free
+        }
     }
 
     /// Whether `cell` is inside the grid and free. Cells outside are not free.
@@ -182,9 +198,9 @@ impl Grid {
     /// If `cell` lies outside the grid.
     #[inline]
     pub fn set(&mut self, cell: Cell, occupancy: Occupancy) {
-        let i = self.index(cell).unwrap_or_else(|| {
-            panic!("cell {cell} outside a {}×{} grid", self.rows, self.cols)
-        });
+        let i = self
+            .index(cell)
+            .unwrap_or_else(|| panic!("cell {cell} outside a {}×{} grid", self.rows, self.cols));
         self.obstacle[i.get()] = occupancy == Occupancy::Obstacle;
     }
 
@@ -268,7 +284,11 @@ impl Grid {
             }
             sizes.push(size);
         }
-        Components { cols: self.cols, label, sizes }
+        Components {
+            cols: self.cols,
+            label,
+            sizes,
+        }
     }
 }
 
@@ -351,7 +371,13 @@ mod tests {
 
     #[test]
     fn components_split_at_walls() {
-        let g = Grid::from_fn(3, 5, |c| if c.col == 2 { Occupancy::Obstacle } else { Occupancy::Free });
+        let g = Grid::from_fn(3, 5, |c| {
+            if c.col == 2 {
+                Occupancy::Obstacle
+            } else {
+                Occupancy::Free
+            }
+        });
         let comps = g.components();
         assert_eq!(comps.count(), 2);
         assert!(comps.connected(Cell::new(0, 0), Cell::new(2, 1)));
@@ -363,7 +389,11 @@ mod tests {
     #[test]
     fn diagonal_contact_does_not_connect() {
         let g = Grid::from_fn(2, 2, |c| {
-            if c.row == c.col { Occupancy::Free } else { Occupancy::Obstacle }
+            if c.row == c.col {
+                Occupancy::Free
+            } else {
+                Occupancy::Obstacle
+            }
         });
         assert_eq!(g.components().count(), 2);
     }

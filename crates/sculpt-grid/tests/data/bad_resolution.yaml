@@ -1,0 +1,7 @@
+# ROS map_server metadata for small.pgm
+image: small.pgm
+resolution: 0
+origin: [1.0, 2.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196

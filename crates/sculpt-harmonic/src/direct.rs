@@ -1,0 +1,391 @@
+//! The direct solver: one sparse Cholesky factorization per map, then two
+//! triangular solves per goal.
+//!
+//! # The system
+//!
+//! Every cell of an `r × c` map is an unknown, in one fixed 5-point pattern:
+//! a free cell has diagonal 4 and coupling −1 to each free orthogonal
+//! neighbour; an obstacle cell keeps its place in the pattern as a decoupled
+//! unknown (diagonal 1, couplings 0). Cells outside the map are Dirichlet 0
+//! and drop out. The matrix `A` is then a symmetric M-matrix whose pattern
+//! depends only on the map's shape, so all maps of one shape share one
+//! symbolic factorization ([`GridSymbolic`]) and each map costs one numeric
+//! factorization.
+//!
+//! # One goal, from the Green's function
+//!
+//! For a goal cell `g`, let `G_g = A⁻¹ e_g`. Then `(A G_g)(c) = 0` at every
+//! cell but `g`, so `ψ = G_g / G_g(g)` is harmonic off the goal, 1 on it and 0
+//! on obstacles: exactly the field wanted. The goal is not eliminated from the
+//! system, which is why one factorization serves every goal.
+//!
+//! # A goal set
+//!
+//! `ψ = Σⱼ wⱼ G_{gⱼ}` with weights solving the small dense system
+//! `Σⱼ wⱼ G_{gⱼ}(gₖ) = 1` for every goal `gₖ` (a principal submatrix of
+//! `A⁻¹`, so symmetric positive definite).
+//!
+//! # Accuracy
+//!
+//! The Cholesky factor `L` of an M-matrix has non-positive off-diagonal
+//! entries, and `e_g` is non-negative, so every term that forward and back
+//! substitution add is non-negative: no cancellation happens, and values of ψ
+//! far below 1e-16 keep (nearly) full relative accuracy down to f64's
+//! underflow near 1e-308. Tests check a normwise relative residual below
+//! 1e-12 (typically 1e-16) and a componentwise one below 1e-12.
+
+use std::sync::Arc;
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltParams;
+use faer::linalg::solvers::Solve;
+use faer::perm::PermRef;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, Mat, Par, Side, Spec};
+use rayon::prelude::*;
+use sculpt_grid::{Cell, Components, Grid};
+
+use crate::ordering::nested_dissection;
+use crate::{Field, GoalSet, HarmonicError, HarmonicSolver};
+
+/// The symbolic Cholesky factorization of the 5-point pattern of one map
+/// shape (`rows × cols`), with a geometric nested-dissection ordering.
+///
+/// Build it once per shape and share it (it is `Send + Sync`) between the
+/// [`DirectSolver`]s of all maps of that shape.
+#[derive(Debug)]
+pub struct GridSymbolic {
+    rows: usize,
+    cols: usize,
+    /// Upper-triangular CSC pattern: column `j` holds up (`j − cols`), left
+    /// (`j − 1`) and the diagonal, in that (sorted) order.
+    col_ptr: Vec<u32>,
+    row_idx: Vec<u32>,
+    symbolic: SymbolicCholesky<u32>,
+}
+
+impl GridSymbolic {
+    /// Analyses the pattern of a `rows × cols` map.
+    pub fn new(rows: usize, cols: usize) -> Result<GridSymbolic, HarmonicError> {
+        let n = rows
+            .checked_mul(cols)
+            .filter(|&n| n > 0 && n < (i32::MAX as usize) / 4);
+        let n = n.ok_or(HarmonicError::TooLarge {
+            cells: rows.saturating_mul(cols),
+        })?;
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::with_capacity(3 * n);
+        col_ptr.push(0u32);
+        for j in 0..n {
+            let (r, c) = (j / cols, j % cols);
+            if r > 0 {
+                row_idx.push((j - cols) as u32);
+            }
+            if c > 0 {
+                row_idx.push((j - 1) as u32);
+            }
+            row_idx.push(j as u32);
+            col_ptr.push(row_idx.len() as u32);
+        }
+        let fwd = nested_dissection(rows, cols);
+        let mut inv = vec![0u32; n];
+        for (k, &i) in fwd.iter().enumerate() {
+            inv[i as usize] = k as u32;
+        }
+        let perm = PermRef::new_checked(&fwd, &inv, n);
+        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            pattern,
+            Side::Upper,
+            SymmetricOrdering::Custom(perm),
+            CholeskySymbolicParams::default(),
+        )?;
+        Ok(GridSymbolic {
+            rows,
+            cols,
+            col_ptr,
+            row_idx,
+            symbolic,
+        })
+    }
+
+    /// The map shape this analysis is for, `(rows, cols)`.
+    pub fn shape(&self) -> (usize, usize) {
+        (self.rows, self.cols)
+    }
+
+    /// Number of stored entries of the Cholesky factor (its fill).
+    pub fn factor_len(&self) -> usize {
+        self.symbolic.len_val()
+    }
+
+    /// The upper-triangular CSC pattern `(col_ptr, row_idx)`.
+    pub(crate) fn pattern(&self) -> (&[u32], &[u32]) {
+        (&self.col_ptr, &self.row_idx)
+    }
+
+    /// faer's symbolic factorization.
+    pub(crate) fn cholesky(&self) -> &SymbolicCholesky<u32> {
+        &self.symbolic
+    }
+
+    /// The values of `A` for `grid`, in the shared pattern.
+    pub(crate) fn values(&self, grid: &Grid) -> Vec<f64> {
+        let mask = grid.obstacle_mask();
+        let cols = self.cols;
+        let mut val = Vec::with_capacity(self.row_idx.len());
+        for j in 0..mask.len() {
+            let (r, c) = (j / cols, j % cols);
+            let free = !mask[j];
+            if r > 0 {
+                val.push(if free && !mask[j - cols] { -1.0 } else { 0.0 });
+            }
+            if c > 0 {
+                val.push(if free && !mask[j - 1] { -1.0 } else { 0.0 });
+            }
+            val.push(if free { 4.0 } else { 1.0 });
+        }
+        val
+    }
+}
+
+/// The harmonic fields of one map, from one sparse Cholesky factorization
+/// (faer), with triangular solves only per goal.
+///
+/// # Examples
+/// ```
+/// use sculpt_grid::{Cell, Grid};
+/// use sculpt_harmonic::DirectSolver;
+///
+/// let grid = Grid::parse_text("......\n.####.\n......\n")?;
+/// let solver = DirectSolver::new(&grid)?;
+/// let field = solver.field(&[Cell::new(0, 0)])?;
+/// let path = field.descend(Cell::new(2, 5))?;
+/// assert_eq!(path.cells.first(), Some(&Cell::new(2, 5)));
+/// assert_eq!(path.cells.last(), Some(&Cell::new(0, 0)));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug)]
+pub struct DirectSolver {
+    grid: Arc<Grid>,
+    components: Arc<Components>,
+    symbolic: Arc<GridSymbolic>,
+    l_values: Vec<f64>,
+    par: Par,
+}
+
+impl DirectSolver {
+    /// Analyses and factors `grid`, sequentially (`Par::Seq`).
+    ///
+    /// Complexity: `O(n log n)` memory and `O(n^{3/2})` flops for an
+    /// `n`-cell map.
+    pub fn new(grid: &Grid) -> Result<DirectSolver, HarmonicError> {
+        DirectSolver::with_par(grid, Par::Seq)
+    }
+
+    /// Analyses and factors `grid` using `par` inside faer: `Par::Seq` for
+    /// small maps, `Par::rayon(0)` (all cores) for large single maps (it pays
+    /// off from about 200×200 cells).
+    pub fn with_par(grid: &Grid, par: Par) -> Result<DirectSolver, HarmonicError> {
+        let symbolic = Arc::new(GridSymbolic::new(grid.rows(), grid.cols())?);
+        DirectSolver::with_symbolic(symbolic, grid, par)
+    }
+
+    /// Factors `grid` with a shared symbolic analysis of its shape, using
+    /// `par` inside faer (see [`DirectSolver::with_par`]).
+    ///
+    /// # Panics
+    /// If `symbolic` was made for another shape than `grid`'s.
+    pub fn with_symbolic(
+        symbolic: Arc<GridSymbolic>,
+        grid: &Grid,
+        par: Par,
+    ) -> Result<DirectSolver, HarmonicError> {
+        assert_eq!(
+            symbolic.shape(),
+            (grid.rows(), grid.cols()),
+            "GridSymbolic made for another map shape"
+        );
+        let n = grid.len();
+        let values = symbolic.values(grid);
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(n, n, &symbolic.col_ptr, None, &symbolic.row_idx);
+        let a = SparseColMatRef::new(pattern, &values);
+        let mut l_values = vec![0.0f64; symbolic.symbolic.len_val()];
+        let params: Spec<LltParams, f64> = Default::default();
+        let mut mem = MemBuffer::new(
+            symbolic
+                .symbolic
+                .factorize_numeric_llt_scratch::<f64>(par, params),
+        );
+        symbolic.symbolic.factorize_numeric_llt(
+            &mut l_values,
+            a,
+            Side::Upper,
+            Default::default(),
+            par,
+            MemStack::new(&mut mem),
+            params,
+        )?;
+        Ok(DirectSolver {
+            grid: Arc::new(grid.clone()),
+            components: Arc::new(grid.components()),
+            symbolic,
+            l_values,
+            par,
+        })
+    }
+
+    /// Factors many maps in parallel (rayon), sharing one symbolic analysis
+    /// per distinct shape. Results are in the order of `grids`.
+    pub fn factor_all(grids: &[Grid]) -> Vec<Result<DirectSolver, HarmonicError>> {
+        let mut shapes: Vec<(usize, usize)> = grids.iter().map(|g| (g.rows(), g.cols())).collect();
+        shapes.sort_unstable();
+        shapes.dedup();
+        let symbolics: Vec<_> = shapes
+            .par_iter()
+            .map(|&(r, c)| GridSymbolic::new(r, c).map(Arc::new))
+            .collect();
+        grids
+            .par_iter()
+            .map(|g| {
+                let k = shapes
+                    .binary_search(&(g.rows(), g.cols()))
+                    .expect("every shape was collected");
+                match &symbolics[k] {
+                    Ok(s) => DirectSolver::with_symbolic(Arc::clone(s), g, Par::Seq),
+                    Err(e) => Err(e.clone()),
+                }
+            })
+            .collect()
+    }
+
+    /// The map.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The connected components of the map's free cells.
+    pub fn components(&self) -> &Components {
+        &self.components
+    }
+
+    /// Solves `A X = B` in place for the columns of `rhs`.
+    fn solve_in_place(&self, rhs: &mut Mat<f64>) {
+        let sym = &self.symbolic.symbolic;
+        let llt = LltRef::new(sym, &self.l_values);
+        let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(rhs.ncols(), self.par));
+        llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), self.par, MemStack::new(&mut mem));
+    }
+
+    /// The Green's functions `G_g = A⁻¹ e_g` of `goals`, one column each.
+    fn greens(&self, goals: &[Cell]) -> Mat<f64> {
+        let mut rhs = Mat::<f64>::zeros(self.grid.len(), goals.len());
+        for (j, &g) in goals.iter().enumerate() {
+            let i = self.grid.index(g).expect("goals are validated").get();
+            rhs[(i, j)] = 1.0;
+        }
+        self.solve_in_place(&mut rhs);
+        rhs
+    }
+
+    fn field_from_column(&self, goals: GoalSet, psi: Vec<f64>) -> Field {
+        Field {
+            grid: Arc::clone(&self.grid),
+            components: Arc::clone(&self.components),
+            goals,
+            psi,
+        }
+    }
+
+    /// The field of each single goal in `goals` (one field per goal), from one
+    /// multi-right-hand-side solve.
+    pub fn fields(&self, goals: &[Cell]) -> Result<Vec<Field>, HarmonicError> {
+        let sets: Vec<GoalSet> = goals
+            .iter()
+            .map(|&g| GoalSet::new(&self.grid, &[g]))
+            .collect::<Result<_, _>>()?;
+        if goals.is_empty() {
+            return Ok(Vec::new());
+        }
+        let g = self.greens(goals);
+        let mask = self.grid.obstacle_mask();
+        Ok(sets
+            .into_iter()
+            .enumerate()
+            .map(|(j, set)| {
+                let col = g.col(j);
+                let gi = self.grid.index(set.cells()[0]).expect("validated").get();
+                let scale = col[gi];
+                let psi = (0..self.grid.len())
+                    .map(|i| if mask[i] { 0.0 } else { col[i] / scale })
+                    .collect::<Vec<f64>>();
+                let mut field = self.field_from_column(set, psi);
+                field.psi[gi] = 1.0;
+                field
+            })
+            .collect())
+    }
+
+    /// The field whose goal is the whole set `goals` (ψ = 1 on every goal).
+    pub fn field_of_set(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
+        let set = GoalSet::new(&self.grid, goals)?;
+        let cells = set.cells().to_vec();
+        let g = self.greens(&cells);
+        let k = cells.len();
+        let idx: Vec<usize> = cells
+            .iter()
+            .map(|&c| self.grid.index(c).expect("validated").get())
+            .collect();
+        // Weights: the k×k system G(g_i, g_j) w = 1. Components do not
+        // interact (their block is zero), which the dense solve handles.
+        let gram = Mat::<f64>::from_fn(k, k, |i, j| g[(idx[i], j)]);
+        let ones = Mat::<f64>::from_fn(k, 1, |_, _| 1.0);
+        let w = gram.llt(Side::Lower).map(|llt| llt.solve(&ones));
+        let w = match w {
+            Ok(w) => w,
+            // Cannot happen for a principal submatrix of an SPD inverse; if
+            // rounding makes it so, fall back to a pivoted LU.
+            Err(_) => gram.partial_piv_lu().solve(&ones),
+        };
+        let mask = self.grid.obstacle_mask();
+        let mut psi = vec![0.0; self.grid.len()];
+        for (j, _) in cells.iter().enumerate() {
+            // A goal shielded by the others has weight 0 in exact arithmetic;
+            // clamp rounding noise so that every added term stays non-negative.
+            let wj = w[(j, 0)].max(0.0);
+            if wj == 0.0 {
+                continue;
+            }
+            let col = g.col(j);
+            for i in 0..psi.len() {
+                if !mask[i] {
+                    psi[i] += wj * col[i];
+                }
+            }
+        }
+        for &i in &idx {
+            psi[i] = 1.0;
+        }
+        Ok(self.field_from_column(set, psi))
+    }
+}
+
+impl HarmonicSolver for DirectSolver {
+    fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    fn field(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
+        if goals.len() == 1 {
+            let mut v = self.fields(goals)?;
+            Ok(v.pop().expect("one goal, one field"))
+        } else {
+            self.field_of_set(goals)
+        }
+    }
+}
