@@ -1,1 +1,84 @@
-fn main() {}
+//! `cargo xtask`: sculpt's commands. Thin by design: each command parses its
+//! flags, calls the library crates, and prints.
+//!
+//! Exit status: 0 on success, 1 when the command ran but its answer is "no"
+//! (a goal that cannot be reached), 2 on bad input (a missing or malformed
+//! file, a bad cell, a bad flag).
+
+#![allow(clippy::print_stdout)]
+
+mod flags;
+mod path;
+mod potential;
+
+use std::process::ExitCode;
+
+use sculpt_grid::{Cell, Grid, LoadOptions};
+
+/// A failed command: the message and the exit status it maps to.
+pub(crate) struct Failure {
+    code: u8,
+    error: anyhow::Error,
+}
+
+impl Failure {
+    /// Bad input: exit status 2.
+    pub(crate) fn input(error: impl Into<anyhow::Error>) -> Failure {
+        Failure {
+            code: 2,
+            error: error.into(),
+        }
+    }
+
+    /// The command ran and the answer is negative: exit status 1.
+    pub(crate) fn negative(error: impl Into<anyhow::Error>) -> Failure {
+        Failure {
+            code: 1,
+            error: error.into(),
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let flags = match flags::Xtask::from_env() {
+        Ok(flags) => flags,
+        Err(e) if e.is_help() => {
+            println!("{e}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match flags.subcommand {
+        flags::XtaskCmd::Potential(cmd) => cmd.run(),
+        flags::XtaskCmd::Path(cmd) => cmd.run(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure { code, error }) => {
+            eprintln!("error: {error:#}");
+            ExitCode::from(code)
+        }
+    }
+}
+
+/// Parses `ROW,COL` (0-based) for the flag `--name`.
+pub(crate) fn parse_cell(name: &str, text: &str) -> Result<Cell, Failure> {
+    let parsed = text
+        .split_once(',')
+        .and_then(|(r, c)| Some(Cell::new(r.trim().parse().ok()?, c.trim().parse().ok()?)));
+    parsed.ok_or_else(|| {
+        Failure::input(anyhow::anyhow!(
+            "--{name} {text:?}: expected ROW,COL with two non-negative integers, e.g. --{name} 12,30"
+        ))
+    })
+}
+
+/// Loads a map file of any supported format, unknown cells as obstacles.
+pub(crate) fn load_grid(path: &std::path::Path) -> Result<Grid, Failure> {
+    sculpt_grid::load_map(path, &LoadOptions::default())
+        .map(|m| m.grid)
+        .map_err(Failure::input)
+}

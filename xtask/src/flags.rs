@@ -1,0 +1,32 @@
+//! Command-line grammar of `cargo xtask` (xflags).
+
+use std::path::PathBuf;
+
+xflags::xflags! {
+    /// sculpt's commands. Run `cargo xtask <command> --help` for one command.
+    cmd xtask {
+        /// Print the harmonic field of a map as CSV: one grid row per line,
+        /// each value in Rust's shortest round-trip `{:e}` form.
+        cmd potential {
+            /// Map file: a text map (`#` obstacle, `.` free), a PGM image, or a
+            /// ROS map_server YAML.
+            required --map map: PathBuf
+            /// Goal cell as ROW,COL (0-based, row 0 at the top).
+            required --goal goal: String
+            /// Which field: `psi` (default; 1 at the goal, 0 on obstacles) or
+            /// `phi` (= 1 - psi; 0 at the goal, 1 on obstacles).
+            optional --field field: String
+        }
+        /// Print the harmonic controller's path, one ROW,COL per line, start
+        /// first, goal last. Exit status 1 when the goal cannot be reached, 2
+        /// on bad input.
+        cmd path {
+            /// Map file: a text map, a PGM image, or a ROS map_server YAML.
+            required --map map: PathBuf
+            /// Goal cell as ROW,COL.
+            required --goal goal: String
+            /// Start cell as ROW,COL.
+            required --start start: String
+        }
+    }
+}

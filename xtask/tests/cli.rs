@@ -1,0 +1,185 @@
+//! The `potential` and `path` commands, run as a user runs them: output
+//! format, agreement with the library, and exit statuses.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use sculpt_grid::Cell;
+use sculpt_harmonic::{DirectSolver, HarmonicSolver};
+
+fn xtask(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(args)
+        .output()
+        .expect("xtask runs")
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn turtlebot() -> String {
+    root()
+        .join("scenarios/maps/turtlebot3_world/map.yaml")
+        .display()
+        .to_string()
+}
+
+/// A small map written to a temporary file, unique per test.
+fn text_map(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sculpt-xtask-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const MAP: &str = "......\n.##.#.\n......\n..#...\n";
+
+#[test]
+fn potential_prints_the_library_field_as_round_trip_csv() {
+    let file = text_map("potential.txt", MAP);
+    let out = xtask(&[
+        "potential",
+        "--map",
+        file.to_str().unwrap(),
+        "--goal",
+        "3,5",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let grid = sculpt_grid::Grid::parse_text(MAP).unwrap();
+    let field = DirectSolver::new(&grid)
+        .unwrap()
+        .field(&[Cell::new(3, 5)])
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), grid.rows());
+    for (r, line) in lines.iter().enumerate() {
+        let values: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(values.len(), grid.cols());
+        for (c, v) in values.iter().enumerate() {
+            // `{:e}` round-trips exactly.
+            assert_eq!(
+                v.to_bits(),
+                field.psi(Cell::new(r, c)).to_bits(),
+                "({r}, {c})"
+            );
+        }
+    }
+    assert_eq!(
+        lines[1].split(',').nth(1),
+        Some("0e0"),
+        "obstacles print 0 for psi"
+    );
+    let phi = xtask(&[
+        "potential",
+        "--map",
+        file.to_str().unwrap(),
+        "--goal",
+        "3,5",
+        "--field",
+        "phi",
+    ]);
+    let phi = String::from_utf8(phi.stdout).unwrap();
+    assert_eq!(
+        phi.lines().nth(1).unwrap().split(',').nth(1),
+        Some("1e0"),
+        "obstacles print 1 for phi"
+    );
+    assert_eq!(
+        phi.lines().nth(3).unwrap().split(',').nth(5),
+        Some("0e0"),
+        "phi is 0 at the goal"
+    );
+}
+
+#[test]
+fn path_on_the_turtlebot3_map_runs_start_to_goal() {
+    let out = xtask(&[
+        "path",
+        "--map",
+        &turtlebot(),
+        "--start",
+        "184,148",
+        "--goal",
+        "178,245",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let cells: Vec<(usize, usize)> = text
+        .lines()
+        .map(|l| {
+            let (r, c) = l.split_once(',').unwrap();
+            (r.parse().unwrap(), c.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(cells.first(), Some(&(184, 148)));
+    assert_eq!(cells.last(), Some(&(178, 245)));
+    for w in cells.windows(2) {
+        assert!(w[0].0.abs_diff(w[1].0) <= 1 && w[0].1.abs_diff(w[1].1) <= 1);
+    }
+}
+
+#[test]
+fn exit_statuses() {
+    let file = text_map("walls.txt", "..#..\n..#..\n");
+    let map = file.to_str().unwrap();
+    let unreachable = xtask(&["path", "--map", map, "--start", "0,0", "--goal", "0,4"]);
+    assert_eq!(unreachable.status.code(), Some(1));
+    let msg = String::from_utf8_lossy(&unreachable.stderr);
+    assert!(
+        msg.contains("unreachable") && msg.contains("walls.txt"),
+        "{msg}"
+    );
+    for args in [
+        vec![
+            "path",
+            "--map",
+            "no/such/map.txt",
+            "--start",
+            "0,0",
+            "--goal",
+            "0,1",
+        ],
+        vec!["path", "--map", map, "--start", "0,0", "--goal", "0;1"],
+        vec!["path", "--map", map, "--start", "0,2", "--goal", "0,1"],
+        vec!["path", "--map", map, "--start", "0,0", "--goal", "9,9"],
+        vec!["potential", "--map", map, "--goal", "0,0", "--field", "chi"],
+        vec!["potential", "--goal", "0,0"],
+        vec!["frobnicate"],
+    ] {
+        let out = xtask(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!out.stderr.is_empty());
+    }
+    let bad = text_map("ragged.txt", "...\n..\n");
+    let out = xtask(&[
+        "path",
+        "--map",
+        bad.to_str().unwrap(),
+        "--start",
+        "0,0",
+        "--goal",
+        "0,1",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&out.stderr);
+    assert!(msg.contains("ragged.txt") && msg.contains('2'), "{msg}");
+}
