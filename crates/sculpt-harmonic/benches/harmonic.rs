@@ -91,7 +91,7 @@ fn single(c: &mut Criterion) {
     for n in [100usize, 500, 1000] {
         for (kind, g) in grids(n) {
             let goal = common::central_free_cell(&g);
-            let par = if n >= 200 { Par::rayon(0) } else { Par::Seq };
+            let par = Par::Seq; // faster than Par::rayon(2) here, see DirectSolver::with_par
             let f = DirectSolver::with_par(&g, par)
                 .unwrap()
                 .field_of_set(&[goal])

@@ -38,14 +38,21 @@ use std::sync::Arc;
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltParams;
+use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::perm::PermRef;
+use faer::prelude::{Reborrow, ReborrowMut};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
     factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, Mat, Par, Side, Spec};
+use faer::{Accum, Conj, Mat, MatMut, Par, Side, Spec};
 use rayon::prelude::*;
 use sculpt_grid::{Cell, Components, Grid};
 
@@ -66,6 +73,8 @@ pub struct GridSymbolic {
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
     symbolic: SymbolicCholesky<u32>,
+    /// For each position of the permuted order, its supernode.
+    super_of: Vec<u32>,
 }
 
 impl GridSymbolic {
@@ -102,14 +111,35 @@ impl GridSymbolic {
             pattern,
             Side::Upper,
             SymmetricOrdering::Custom(perm),
-            CholeskySymbolicParams::default(),
+            CholeskySymbolicParams {
+                // The dense kernels of the supernodal factorization beat the
+                // simplicial one on these patterns from 50×50 up (measured:
+                // 0.57 ms against 0.9 ms for a 50×50 map).
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..CholeskySymbolicParams::default()
+            },
         )?;
+        let super_of = match symbolic.raw() {
+            SymbolicCholeskyRaw::Supernodal(sn) => {
+                let mut super_of = vec![0u32; n];
+                for s in 0..sn.n_supernodes() {
+                    let (b, e) = (
+                        sn.supernode_begin()[s] as usize,
+                        sn.supernode_end()[s] as usize,
+                    );
+                    super_of[b..e].fill(s as u32);
+                }
+                super_of
+            }
+            SymbolicCholeskyRaw::Simplicial(_) => Vec::new(),
+        };
         Ok(GridSymbolic {
             rows,
             cols,
             col_ptr,
             row_idx,
             symbolic,
+            super_of,
         })
     }
 
@@ -187,9 +217,11 @@ impl DirectSolver {
         DirectSolver::with_par(grid, Par::Seq)
     }
 
-    /// Analyses and factors `grid` using `par` inside faer: `Par::Seq` for
-    /// small maps, `Par::rayon(0)` (all cores) for large single maps (it pays
-    /// off from about 200×200 cells).
+    /// Analyses and factors `grid` using `par` inside faer. `Par::Seq` is
+    /// the default and, on the 2-core machines this crate is benchmarked on,
+    /// also the fastest even at 1000×1000 cells (`Par::rayon(2)` measured
+    /// 1.5× slower); parallelise across maps instead
+    /// ([`DirectSolver::factor_all`]).
     pub fn with_par(grid: &Grid, par: Par) -> Result<DirectSolver, HarmonicError> {
         let symbolic = Arc::new(GridSymbolic::new(grid.rows(), grid.cols())?);
         DirectSolver::with_symbolic(symbolic, grid, par)
@@ -274,23 +306,100 @@ impl DirectSolver {
         &self.components
     }
 
-    /// Solves `A X = B` in place for the columns of `rhs`.
-    fn solve_in_place(&self, rhs: &mut Mat<f64>) {
-        let sym = &self.symbolic.symbolic;
-        let llt = LltRef::new(sym, &self.l_values);
-        let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(rhs.ncols(), self.par));
-        llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), self.par, MemStack::new(&mut mem));
-    }
-
     /// The Green's functions `G_g = A⁻¹ e_g` of `goals`, one column each.
-    fn greens(&self, goals: &[Cell]) -> Mat<f64> {
-        let mut rhs = Mat::<f64>::zeros(self.grid.len(), goals.len());
+    ///
+    /// With the supernodal factor `P A Pᵀ = L Lᵀ`, the forward solve
+    /// `L y = P e_g` only touches the supernodes on the path from `g`'s
+    /// supernode to the root of the supernodal elimination tree (`O(√n)`
+    /// entries for a grid), so it is done column by column along that path;
+    /// the back solve `Lᵀ x = y` covers every supernode, for all goals at once.
+    ///
+    /// Returns one vector per goal, in the map's row-major cell order.
+    fn greens(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
+        let n = self.grid.len();
+        let k = goals.len();
+        let sym = &self.symbolic.symbolic;
+        let SymbolicCholeskyRaw::Supernodal(sn) = sym.raw() else {
+            // Not reached (the analysis forces a supernodal factor), but a
+            // plain solve is always correct.
+            let mut rhs = Mat::<f64>::zeros(n, k);
+            for (j, &g) in goals.iter().enumerate() {
+                rhs[(self.grid.index(g).expect("goals are validated").get(), j)] = 1.0;
+            }
+            let llt = LltRef::new(sym, &self.l_values);
+            let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(k, self.par));
+            llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), self.par, MemStack::new(&mut mem));
+            return (0..k)
+                .map(|j| (0..n).map(|i| rhs[(i, j)]).collect())
+                .collect();
+        };
+        let (_, inv) = sym
+            .perm()
+            .expect("a custom ordering is always stored")
+            .arrays();
+        let l = SupernodalLltRef::new(sn, &self.l_values);
+        let par = self.par;
+        // x in the permuted order, row-major (n × k): measured faster than
+        // column-major for the many small supernodes of a 50×50 map.
+        let mut x = vec![0.0f64; n * k];
+        let mut tmp = Mat::<f64>::zeros(0, 0);
         for (j, &g) in goals.iter().enumerate() {
-            let i = self.grid.index(g).expect("goals are validated").get();
-            rhs[(i, j)] = 1.0;
+            let p = inv[self.grid.index(g).expect("goals are validated").get()] as usize;
+            x[p * k + j] = 1.0;
+            let mut s = self.symbolic.super_of[p] as usize;
+            loop {
+                let node = l.supernode(s);
+                let (start, pattern, val) = (node.start(), node.pattern(), node.val());
+                let size = val.ncols();
+                let mut xm = MatMut::from_row_major_slice_mut(&mut x, n, k);
+                let (top, bot) = val.split_at_row(size);
+                solve_lower_triangular_in_place(
+                    top,
+                    xm.rb_mut().subcols_mut(j, 1).subrows_mut(start, size),
+                    par,
+                );
+                if !pattern.is_empty() {
+                    tmp.resize_with(pattern.len(), 1, |_, _| 0.0);
+                    let x_top = xm.rb().subcols(j, 1).subrows(start, size);
+                    matmul(tmp.as_mut(), Accum::Replace, bot, x_top, 1.0, par);
+                    for (q, &i) in pattern.iter().enumerate() {
+                        xm[(i as usize, j)] -= tmp[(q, 0)];
+                    }
+                }
+                match pattern.first() {
+                    Some(&parent_row) => s = self.symbolic.super_of[parent_row as usize] as usize,
+                    None => break,
+                }
+            }
         }
-        self.solve_in_place(&mut rhs);
-        rhs
+        for s in (0..sn.n_supernodes()).rev() {
+            let node = l.supernode(s);
+            let (start, pattern, val) = (node.start(), node.pattern(), node.val());
+            let size = val.ncols();
+            let mut xm = MatMut::from_row_major_slice_mut(&mut x, n, k);
+            let (top, bot) = val.split_at_row(size);
+            if !pattern.is_empty() {
+                tmp.resize_with(pattern.len(), k, |_, _| 0.0);
+                for c in 0..k {
+                    for (q, &i) in pattern.iter().enumerate() {
+                        tmp[(q, c)] = xm[(i as usize, c)];
+                    }
+                }
+                matmul(
+                    xm.rb_mut().subrows_mut(start, size),
+                    Accum::Add,
+                    bot.transpose(),
+                    tmp.as_ref(),
+                    -1.0,
+                    par,
+                );
+            }
+            solve_upper_triangular_in_place(top.transpose(), xm.subrows_mut(start, size), par);
+        }
+        // Back to the map's row-major cell order, one vector per goal.
+        (0..k)
+            .map(|c| inv.iter().map(|&p| x[p as usize * k + c]).collect())
+            .collect()
     }
 
     fn field_from_column(&self, goals: GoalSet, psi: Vec<f64>) -> Field {
@@ -312,23 +421,32 @@ impl DirectSolver {
         if goals.is_empty() {
             return Ok(Vec::new());
         }
-        let g = self.greens(goals);
+        let greens = self.greens(goals);
         let mask = self.grid.obstacle_mask();
         Ok(sets
             .into_iter()
-            .enumerate()
-            .map(|(j, set)| {
-                let col = g.col(j);
+            .zip(greens)
+            .map(|(set, mut psi)| {
                 let gi = self.grid.index(set.cells()[0]).expect("validated").get();
-                let scale = col[gi];
-                let psi = (0..self.grid.len())
-                    .map(|i| if mask[i] { 0.0 } else { col[i] / scale })
-                    .collect::<Vec<f64>>();
-                let mut field = self.field_from_column(set, psi);
-                field.psi[gi] = 1.0;
-                field
+                let scale = psi[gi];
+                for (v, &obstacle) in psi.iter_mut().zip(mask) {
+                    *v = if obstacle { 0.0 } else { *v / scale };
+                }
+                psi[gi] = 1.0;
+                self.field_from_column(set, psi)
             })
             .collect())
+    }
+
+    /// The field of the goal set `goals`: [`DirectSolver::fields`] for one
+    /// goal, [`DirectSolver::field_of_set`] for several.
+    pub fn field(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
+        if goals.len() == 1 {
+            let mut v = self.fields(goals)?;
+            Ok(v.pop().expect("one goal, one field"))
+        } else {
+            self.field_of_set(goals)
+        }
     }
 
     /// The field whose goal is the whole set `goals` (ψ = 1 on every goal).
@@ -343,7 +461,7 @@ impl DirectSolver {
             .collect();
         // Weights: the k×k system G(g_i, g_j) w = 1. Components do not
         // interact (their block is zero), which the dense solve handles.
-        let gram = Mat::<f64>::from_fn(k, k, |i, j| g[(idx[i], j)]);
+        let gram = Mat::<f64>::from_fn(k, k, |i, j| g[j][idx[i]]);
         let ones = Mat::<f64>::from_fn(k, 1, |_, _| 1.0);
         let w = gram.llt(Side::Lower).map(|llt| llt.solve(&ones));
         let w = match w {
@@ -361,10 +479,9 @@ impl DirectSolver {
             if wj == 0.0 {
                 continue;
             }
-            let col = g.col(j);
-            for i in 0..psi.len() {
-                if !mask[i] {
-                    psi[i] += wj * col[i];
+            for ((v, &gv), &obstacle) in psi.iter_mut().zip(&g[j]).zip(mask) {
+                if !obstacle {
+                    *v += wj * gv;
                 }
             }
         }
@@ -381,11 +498,6 @@ impl HarmonicSolver for DirectSolver {
     }
 
     fn field(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
-        if goals.len() == 1 {
-            let mut v = self.fields(goals)?;
-            Ok(v.pop().expect("one goal, one field"))
-        } else {
-            self.field_of_set(goals)
-        }
+        DirectSolver::field(self, goals)
     }
 }

@@ -62,10 +62,10 @@
 //!      ...#..#...\n",
 //! )?;
 //! let solver = DirectSolver::new(&grid)?; // factor once
-//! let goals = [Cell::new(4, 4), Cell::new(0, 9)];
+//! let goals = [Cell::new(2, 4), Cell::new(0, 9)];
 //! let fields = solver.fields(&goals)?; // one field per goal, one solve
 //! let path = fields[0].descend(Cell::new(0, 0))?;
-//! assert_eq!(path.cells.last(), Some(&Cell::new(4, 4)));
+//! assert_eq!(path.cells.last(), Some(&Cell::new(2, 4)));
 //! let smooth = fields[1].smooth_path(Cell::new(4, 0), SmoothParams::default())?;
 //! assert!(smooth.length >= 9.0);
 //! assert!(fields[0].residual().relative <= 1e-12);

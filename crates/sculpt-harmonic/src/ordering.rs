@@ -10,7 +10,7 @@
 
 /// Rectangles of at most this many cells are ordered row-major, not cut
 /// further: below this size a separator saves nothing.
-const LEAF_CELLS: usize = 24;
+const LEAF_CELLS: usize = 48;
 
 /// The nested-dissection order of the cells of a `rows × cols` grid.
 ///

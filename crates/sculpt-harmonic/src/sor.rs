@@ -123,6 +123,11 @@ impl SorSolver {
         })
     }
 
+    /// The field of `goals`, relaxed from ψ = 0.
+    pub fn field(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
+        self.solve(goals, None).map(|(f, _)| f)
+    }
+
     /// Relaxes the field of `goals`, from `warm` when given (a field of a map
     /// of the same shape, e.g. before a door closed) or from ψ = 0 otherwise.
     /// Warm values on cells that are now obstacles are dropped; goals are set
@@ -261,6 +266,6 @@ impl HarmonicSolver for SorSolver {
     }
 
     fn field(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
-        self.solve(goals, None).map(|(f, _)| f)
+        SorSolver::field(self, goals)
     }
 }

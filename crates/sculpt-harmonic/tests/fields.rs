@@ -251,7 +251,13 @@ fn multi_goal_solve_matches_single_solves() {
     let many = s.fields(&goals).unwrap();
     for (goal, f) in goals.iter().zip(&many) {
         let one = s.field(&[*goal]).unwrap();
-        assert_eq!(one.psi_values(), f.psi_values());
+        // One column or ten: different kernels, same numbers to rounding.
+        for (a, b) in one.psi_values().iter().zip(f.psi_values()) {
+            assert!(
+                (a - b).abs() <= 1e-14 * a.abs().max(b.abs()),
+                "{a:e} vs {b:e}"
+            );
+        }
         check_field(f);
     }
 }
