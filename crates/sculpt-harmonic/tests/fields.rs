@@ -446,3 +446,22 @@ fn solving_is_deterministic() {
             .all(|(x, y)| x.to_bits() == y.to_bits())
     );
 }
+
+/// Both solvers behind the one trait, as a caller that does not care which.
+#[test]
+fn solvers_are_interchangeable_behind_the_trait() {
+    let g = maze(31, 5);
+    let goal = [central_free_cell(&g)];
+    let direct = DirectSolver::new(&g).unwrap();
+    let sor = SorSolver::new(&g, SorParams::DEFAULT).unwrap();
+    let solvers: [&dyn HarmonicSolver; 2] = [&direct, &sor];
+    let fields: Vec<Field> = solvers.iter().map(|s| s.field(&goal).unwrap()).collect();
+    for s in solvers {
+        assert_eq!(s.grid(), &g);
+    }
+    let start = Cell::new(1, 1);
+    assert_eq!(
+        fields[0].descend(start).unwrap().cells,
+        fields[1].descend(start).unwrap().cells
+    );
+}

@@ -5,7 +5,7 @@ use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use sculpt_grid::arbitrary::arb_grid_with_free_cells;
 use sculpt_grid::{Cell, Grid};
-use sculpt_harmonic::{DirectSolver, Field, HarmonicSolver, SorParams, SorSolver};
+use sculpt_harmonic::{DirectSolver, Field, SorParams, SorSolver};
 
 /// ψ at the 4 orthogonal neighbours (0 for obstacles and outside).
 fn neighbours(f: &Field, g: &Grid, c: Cell) -> [f64; 4] {
