@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use sculpt_harmonic::{DirectSolver, HarmonicError, HarmonicSolver};
+use sculpt_harmonic::{DirectSolver, HarmonicError};
 
 use crate::{Failure, flags, load_grid, parse_cell};
 

@@ -3,7 +3,7 @@
 use std::io::{BufWriter, Write};
 
 use sculpt_grid::Cell;
-use sculpt_harmonic::{DirectSolver, HarmonicSolver};
+use sculpt_harmonic::DirectSolver;
 
 use crate::{Failure, flags, load_grid, parse_cell};
 

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use sculpt_grid::Cell;
-use sculpt_harmonic::{DirectSolver, HarmonicSolver};
+use sculpt_harmonic::DirectSolver;
 
 fn xtask(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_xtask"))

@@ -52,10 +52,12 @@ pub enum HarmonicError {
         start: Cell,
     },
     /// The start is connected to a goal but the field is exactly zero there:
-    /// the potential underflowed f64 (a corridor some hundreds of cells long).
+    /// the potential underflowed f64 (a corridor some hundreds of cells
+    /// long), or, for an SOR field, relaxation left a value this tiny at 0.
     #[error(
-        "the harmonic field underflowed at {cell}: psi is 0 in f64 although the goal is connected; \
-         the corridor to the goal is too long for one field (split the map or add a via-point)"
+        "the harmonic field is 0 at {cell} although the goal is connected: it underflowed f64 \
+         (the corridor to the goal is too long for one field: split the map or add a via-point), \
+         or an iterative solve did not resolve values this small (use the direct solver)"
     )]
     Underflow {
         /// Where the field is zero.
