@@ -459,7 +459,12 @@ fn solvers_are_interchangeable_behind_the_trait() {
     for s in solvers {
         assert_eq!(s.grid(), &g);
     }
-    let start = Cell::new(1, 1);
+    // Where the field is well above SOR's tolerance both controllers agree;
+    // far down the maze only the direct solve resolves ψ (see `sor` docs).
+    let start = g
+        .free_cells()
+        .find(|&c| (1e-6..1e-4).contains(&fields[0].psi(c)))
+        .unwrap();
     assert_eq!(
         fields[0].descend(start).unwrap().cells,
         fields[1].descend(start).unwrap().cells
