@@ -247,27 +247,37 @@ impl DirectSolver {
         let pattern =
             SymbolicSparseColMatRef::new_checked(n, n, &symbolic.col_ptr, None, &symbolic.row_idx);
         let a = SparseColMatRef::new(pattern, &values);
-        let mut l_values = vec![0.0f64; symbolic.symbolic.len_val()];
-        let params: Spec<LltParams, f64> = Default::default();
-        let mut mem = MemBuffer::new(
-            symbolic
-                .symbolic
-                .factorize_numeric_llt_scratch::<f64>(par, params),
-        );
-        symbolic.symbolic.factorize_numeric_llt(
-            &mut l_values,
-            a,
-            Side::Upper,
-            Default::default(),
-            par,
-            MemStack::new(&mut mem),
-            params,
-        )?;
+        let factorize = || -> Result<Vec<f64>, HarmonicError> {
+            let mut l_values = vec![0.0f64; symbolic.symbolic.len_val()];
+            let params: Spec<LltParams, f64> = Default::default();
+            let mut mem = MemBuffer::new(
+                symbolic
+                    .symbolic
+                    .factorize_numeric_llt_scratch::<f64>(par, params),
+            );
+            symbolic.symbolic.factorize_numeric_llt(
+                &mut l_values,
+                a,
+                Side::Upper,
+                Default::default(),
+                par,
+                MemStack::new(&mut mem),
+                params,
+            )?;
+            Ok(l_values)
+        };
+        // On large maps, label the components on another core meanwhile
+        // (tens of milliseconds at 1000×1000); small maps stay on one core.
+        let (l_values, components) = if n >= 100_000 {
+            rayon::join(factorize, || grid.components())
+        } else {
+            (factorize(), grid.components())
+        };
         Ok(DirectSolver {
             grid: Arc::new(grid.clone()),
-            components: Arc::new(grid.components()),
+            components: Arc::new(components),
             symbolic,
-            l_values,
+            l_values: l_values?,
             par,
         })
     }
