@@ -236,6 +236,43 @@ impl Grid {
         [up, left, right, down].into_iter().flatten()
     }
 
+    /// The moves a robot on the free cell `cell` can make to an
+    /// 8-neighbour: to a free cell, and diagonally only when both orthogonal
+    /// cells beside the step are free (never cutting an obstacle's corner).
+    /// Yields `(cell, diagonal)` in the fixed order up, left, right, down,
+    /// up-left, up-right, down-left, down-right. Nothing when `cell` is not a
+    /// free cell of the grid.
+    pub fn moves(&self, cell: Cell) -> impl Iterator<Item = (Cell, bool)> + '_ {
+        const STEPS: [(isize, isize); 8] = [
+            (-1, 0),
+            (0, -1),
+            (0, 1),
+            (1, 0),
+            (-1, -1),
+            (-1, 1),
+            (1, -1),
+            (1, 1),
+        ];
+        let origin_free = self.is_free(cell);
+        let at = move |dr: isize, dc: isize| -> Option<Cell> {
+            let r = cell.row.checked_add_signed(dr)?;
+            let c = cell.col.checked_add_signed(dc)?;
+            let n = Cell::new(r, c);
+            self.is_free(n).then_some(n)
+        };
+        STEPS
+            .into_iter()
+            .filter(move |_| origin_free)
+            .filter_map(move |(dr, dc)| {
+                let n = at(dr, dc)?;
+                let diagonal = dr != 0 && dc != 0;
+                if diagonal && (at(dr, 0).is_none() || at(0, dc).is_none()) {
+                    return None;
+                }
+                Some((n, diagonal))
+            })
+    }
+
     /// The sub-grid of `rows × cols` cells whose top-left cell is `origin`.
     ///
     /// # Panics
@@ -384,6 +421,38 @@ mod tests {
         assert!(!comps.connected(Cell::new(0, 0), Cell::new(0, 3)));
         assert_eq!(comps.of(Cell::new(1, 2)), None);
         assert_eq!(comps.size(ComponentId(0)), 6);
+    }
+
+    #[test]
+    fn moves_never_cut_corners() {
+        let g = Grid::from_fn(3, 3, |c| {
+            if c == Cell::new(0, 1) {
+                Occupancy::Obstacle
+            } else {
+                Occupancy::Free
+            }
+        });
+        let from_centre: Vec<Cell> = g.moves(Cell::new(1, 1)).map(|(c, _)| c).collect();
+        // Up is blocked, and so are both upper diagonals (they pass (0, 1)).
+        assert_eq!(
+            from_centre,
+            [
+                Cell::new(1, 0),
+                Cell::new(1, 2),
+                Cell::new(2, 1),
+                Cell::new(2, 0),
+                Cell::new(2, 2)
+            ]
+        );
+        assert_eq!(
+            g.moves(Cell::new(0, 1)).count(),
+            0,
+            "no moves from an obstacle"
+        );
+        assert_eq!(
+            g.moves(Cell::new(0, 0)).map(|(c, _)| c).collect::<Vec<_>>(),
+            [Cell::new(1, 0)]
+        );
     }
 
     #[test]

@@ -50,19 +50,6 @@ impl Default for SmoothParams {
     }
 }
 
-/// Offsets of the 8 neighbours, orthogonal first: up, left, right, down, then
-/// the diagonals. Ties in steepness go to the earlier one.
-const NEIGHBOURS: [(isize, isize); 8] = [
-    (-1, 0),
-    (0, -1),
-    (0, 1),
-    (1, 0),
-    (-1, -1),
-    (-1, 1),
-    (1, -1),
-    (1, 1),
-];
-
 impl Field {
     /// Follows the field from `start` to the goal set: each step moves to the
     /// 8-neighbour with the steepest ascent of ψ (rise divided by the step's
@@ -86,6 +73,24 @@ impl Field {
         }
         let psi = &self.psi;
         climb(&self.grid, self.goals.cells(), start, |i| psi[i])
+    }
+
+    /// One controller step from `cell`: `None` at a goal, else the cell
+    /// that [`Field::descend`] would move to next. Simulators use it to
+    /// resume the controller after a disturbance (a wheel slip).
+    ///
+    /// # Errors
+    /// As [`Field::descend`].
+    pub fn ascent_step(&self, cell: Cell) -> Result<Option<Cell>, HarmonicError> {
+        check_start(&self.grid, &self.components, self.goals.cells(), cell)?;
+        if self.goals.cells().binary_search(&cell).is_ok() {
+            return Ok(None);
+        }
+        if self.psi(cell) == 0.0 {
+            return Err(HarmonicError::Underflow { cell });
+        }
+        let psi = &self.psi;
+        steepest_step(&self.grid, cell, &|i| psi[i]).map(|(n, _)| Some(n))
     }
 
     /// A smoothed path from `start` that follows the normalised gradient of
@@ -241,58 +246,46 @@ pub(crate) fn climb(
     start: Cell,
     value: impl Fn(usize) -> f64,
 ) -> Result<GridPath, HarmonicError> {
-    let cols = grid.cols();
-    let index = |c: Cell| c.row * cols + c.col;
     let is_goal = |c: Cell| goals.binary_search(&c).is_ok();
     let mut cells = vec![start];
     let mut length = 0.0;
     let mut here = start;
-    let mut v = value(index(here));
     while !is_goal(here) {
-        let mut best: Option<(f64, Cell, f64, f64)> = None; // (slope, cell, step, value)
-        for (k, &(dr, dc)) in NEIGHBOURS.iter().enumerate() {
-            let Some(n) = offset(grid, here, dr, dc) else {
-                continue;
-            };
-            if !grid.is_free(n) {
-                continue;
-            }
-            let diagonal = k >= 4;
-            if diagonal {
-                let a = offset(grid, here, dr, 0).is_some_and(|c| grid.is_free(c));
-                let b = offset(grid, here, 0, dc).is_some_and(|c| grid.is_free(c));
-                if !(a && b) {
-                    continue;
-                }
-            }
-            let vn = value(index(n));
-            if vn <= v {
-                continue;
-            }
-            let step = if diagonal {
-                std::f64::consts::SQRT_2
-            } else {
-                1.0
-            };
-            let slope = (vn - v) / step;
-            if best.is_none_or(|(s, ..)| slope > s) {
-                best = Some((slope, n, step, vn));
-            }
-        }
-        let Some((_, n, step, vn)) = best else {
-            return Err(HarmonicError::Stalled { cell: here, psi: v });
-        };
-        cells.push(n);
+        let (next, step) = steepest_step(grid, here, &value)?;
+        cells.push(next);
         length += step;
-        here = n;
-        v = vn;
+        here = next;
     }
     Ok(GridPath { cells, length })
 }
 
-fn offset(grid: &Grid, c: Cell, dr: isize, dc: isize) -> Option<Cell> {
-    let r = c.row.checked_add_signed(dr)?;
-    let col = c.col.checked_add_signed(dc)?;
-    let n = Cell::new(r, col);
-    grid.contains(n).then_some(n)
+/// One step of steepest ascent of `value` from `here`: the legal move
+/// ([`Grid::moves`]) to a strictly higher value with the largest rise per
+/// unit length, ties to the earlier move. Returns the cell and the step's
+/// length, or [`HarmonicError::Stalled`].
+fn steepest_step(
+    grid: &Grid,
+    here: Cell,
+    value: &impl Fn(usize) -> f64,
+) -> Result<(Cell, f64), HarmonicError> {
+    let cols = grid.cols();
+    let v = value(here.row * cols + here.col);
+    let mut best: Option<(f64, Cell, f64)> = None; // (slope, cell, step)
+    for (n, diagonal) in grid.moves(here) {
+        let vn = value(n.row * cols + n.col);
+        if vn <= v {
+            continue;
+        }
+        let step = if diagonal {
+            std::f64::consts::SQRT_2
+        } else {
+            1.0
+        };
+        let slope = (vn - v) / step;
+        if best.is_none_or(|(s, ..)| slope > s) {
+            best = Some((slope, n, step));
+        }
+    }
+    best.map(|(_, n, step)| (n, step))
+        .ok_or(HarmonicError::Stalled { cell: here, psi: v })
 }

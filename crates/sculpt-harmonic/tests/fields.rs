@@ -470,3 +470,27 @@ fn solvers_are_interchangeable_behind_the_trait() {
         fields[1].descend(start).unwrap().cells
     );
 }
+
+/// Stepping the controller one cell at a time retraces `descend`.
+#[test]
+fn ascent_steps_retrace_the_descent() {
+    let g = maze(50, 9);
+    let f = DirectSolver::new(&g)
+        .unwrap()
+        .field(&[central_free_cell(&g)])
+        .unwrap();
+    for start in g.free_cells().step_by(31) {
+        let path = f.descend(start).unwrap();
+        let mut here = start;
+        let mut stepped = vec![here];
+        while let Some(next) = f.ascent_step(here).unwrap() {
+            stepped.push(next);
+            here = next;
+        }
+        assert_eq!(stepped, path.cells);
+    }
+    assert!(matches!(
+        f.ascent_step(Cell::new(0, 0)),
+        Err(HarmonicError::StartOnObstacle { .. })
+    ));
+}
