@@ -1,0 +1,775 @@
+//! The topological world: maps, via-points, controllers and the
+//! connectivity graph.
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use sculpt_grid::{Cell, Grid, MapId, Occupancy, Tiling};
+use sculpt_harmonic::faer::Par;
+use sculpt_harmonic::{DirectSolver, Field, GridSymbolic, HarmonicError};
+
+use crate::points::valid_name;
+use crate::visibility::line_of_sight;
+use crate::{ItemKind, PointSpec, TopoError};
+
+/// A via-point: a state of the learner. Indices follow the order the
+/// via-points were given in.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+#[repr(transparent)]
+pub struct ViaPointId(pub u32);
+
+/// The controller `a^t` whose goal is via-point `t`: one action per
+/// via-point, so an action is named by its target's index.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+#[repr(transparent)]
+pub struct ActionId(pub u32);
+
+/// A visual feature.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Debug)]
+#[repr(transparent)]
+pub struct FeatureId(pub u32);
+
+impl ViaPointId {
+    /// The index as a `usize`.
+    pub fn get(self) -> usize {
+        self.0 as usize
+    }
+
+    /// The action `a^self` that leads to this via-point.
+    pub fn action(self) -> ActionId {
+        ActionId(self.0)
+    }
+}
+
+impl ActionId {
+    /// The via-point `t` this controller `a^t` leads to.
+    pub fn target(self) -> ViaPointId {
+        ViaPointId(self.0)
+    }
+}
+
+impl FeatureId {
+    /// The index as a `usize`.
+    pub fn get(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// Parameters of a world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldConfig {
+    /// A feature is seen from a via-point within this Euclidean distance
+    /// between cell centres, in cells (> 0), given a line of sight.
+    pub sensing_radius: f64,
+}
+
+impl WorldConfig {
+    /// The paper world's parameters: sensing radius 12 cells.
+    pub const PAPER: WorldConfig = WorldConfig {
+        sensing_radius: 12.0,
+    };
+}
+
+/// A via-point of a built world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViaPoint {
+    /// Its name.
+    pub name: String,
+    /// Its global cell.
+    pub cell: Cell,
+    /// The maps it belongs to, ascending: one, or two (or more) for a
+    /// linkage via-point on a shared border.
+    pub maps: Vec<MapId>,
+}
+
+impl ViaPoint {
+    /// Whether this is a linkage via-point (it belongs to more than one map).
+    pub fn is_linkage(&self) -> bool {
+        self.maps.len() > 1
+    }
+}
+
+/// A visual feature of a built world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Feature {
+    /// Its name.
+    pub name: String,
+    /// Its global cell.
+    pub cell: Cell,
+}
+
+/// An applicable state-action pair `(s, a^t)` with its controller's
+/// geometric path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Edge {
+    /// The state `s`.
+    pub from: ViaPointId,
+    /// The target `t` of the action `a^t`.
+    pub to: ViaPointId,
+    /// The map whose controller runs (for two linkage via-points that share
+    /// two maps, the one with the shorter path, the lower id on a tie).
+    pub map: MapId,
+    /// The cells of the controller's path, global, `s` first and `t` last.
+    pub cells: Vec<Cell>,
+    /// Its length in cells (1 per orthogonal step, √2 per diagonal one).
+    pub length: f64,
+}
+
+/// The compact adjacency of the connectivity graph, for learners that sweep
+/// every state-action pair: the actions applicable at state `s` are
+/// `actions[offsets[s]..offsets[s + 1]]`, ascending, and `lengths` holds
+/// their path lengths in the same order.
+#[derive(Clone, Copy, Debug)]
+pub struct Csr<'a> {
+    /// `len() == states + 1`; `offsets[0] == 0`.
+    pub offsets: &'a [u32],
+    /// The applicable actions, state by state.
+    pub actions: &'a [ActionId],
+    /// Path lengths of the pairs, parallel to `actions`.
+    pub lengths: &'a [f64],
+}
+
+impl Csr<'_> {
+    /// Number of states.
+    pub fn states(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// The index range of state `s`'s pairs.
+    pub fn range(&self, s: ViaPointId) -> std::ops::Range<usize> {
+        self.offsets[s.get()] as usize..self.offsets[s.get() + 1] as usize
+    }
+}
+
+/// One map's controller domain: the map plus a one-cell halo of its
+/// neighbours' facing border cells.
+#[derive(Debug)]
+pub(crate) struct Domain {
+    pub(crate) map: MapId,
+    /// Global cell of the domain's cell (1, 1), i.e. the map's origin.
+    origin: Cell,
+    pub(crate) grid: Grid,
+    /// Via-points in the domain, ascending.
+    pub(crate) members: Vec<ViaPointId>,
+    /// The harmonic field of each member, parallel to `members`.
+    pub(crate) fields: Vec<Field>,
+}
+
+impl Domain {
+    /// The domain cell of a global cell, if it is in the domain's rectangle.
+    pub(crate) fn to_local(&self, global: Cell) -> Option<Cell> {
+        let r = (global.row + 1).checked_sub(self.origin.row)?;
+        let c = (global.col + 1).checked_sub(self.origin.col)?;
+        let local = Cell::new(r, c);
+        self.grid.contains(local).then_some(local)
+    }
+
+    /// The global cell of a domain cell that lies in the world.
+    pub(crate) fn to_global(&self, local: Cell) -> Cell {
+        Cell::new(
+            self.origin.row + local.row - 1,
+            self.origin.col + local.col - 1,
+        )
+    }
+
+    /// The field of member `t`.
+    pub(crate) fn field_of(&self, t: ViaPointId) -> Option<&Field> {
+        self.members.binary_search(&t).ok().map(|k| &self.fields[k])
+    }
+}
+
+/// The paper's abstract state space over a set of maps: via-points, one
+/// controller per via-point, and the connectivity graph of applicable
+/// state-action pairs with their geometric paths.
+///
+/// # Model
+/// - Maps of one size tile the world without overlap ([`Tiling`]).
+/// - A map's controller **domain** is the map plus a one-cell halo: the
+///   cells just outside each of its four edges (its neighbours' facing
+///   border cells; the four diagonal corner cells of the ring excluded;
+///   cells outside the world are obstacles). This is how a linkage
+///   via-point, which lies in one map's edge, can be a start and a goal in
+///   both maps.
+/// - A via-point **belongs** to every map whose domain holds its cell: its
+///   own map, and the neighbour it faces if it lies on a shared border (a
+///   **linkage** via-point).
+/// - The controller `a^t` is **applicable** at `s` iff `s` and `t` belong to
+///   a common map and lie in one 4-connected component of that map's domain
+///   (decided exactly); its path is that map's harmonic controller path.
+///   All fields of a map come from one factorization; all maps share one
+///   symbolic analysis; maps are built in parallel (rayon).
+///
+/// Everything is ordered deterministically: via-points and features in the
+/// order given, actions at a state ascending by target.
+#[derive(Debug)]
+pub struct World {
+    tiling: Tiling,
+    grid: Grid,
+    via_points: Vec<ViaPoint>,
+    features: Vec<Feature>,
+    pub(crate) domains: Vec<Domain>,
+    offsets: Vec<u32>,
+    actions: Vec<ActionId>,
+    lengths: Vec<f64>,
+    edges: Vec<Edge>,
+    sees: Vec<Vec<FeatureId>>,
+    config: WorldConfig,
+}
+
+impl World {
+    /// Builds a world from separate maps laid out by `tiling` (row-major by
+    /// map: `maps[k]` is `MapId(k)`), with via-points and features at global
+    /// cells.
+    ///
+    /// # Errors
+    /// A wrong number of maps or a map of the wrong size; a via-point or
+    /// feature with an invalid or duplicate name, outside every map, or on
+    /// an obstacle; a non-positive or non-finite sensing radius; a
+    /// controller that cannot reach its goal (f64 underflow).
+    pub fn new(
+        tiling: &Tiling,
+        maps: &[Grid],
+        via_points: &[PointSpec],
+        features: &[PointSpec],
+        config: &WorldConfig,
+    ) -> Result<World, TopoError> {
+        if maps.len() != tiling.len() {
+            return Err(TopoError::MapCount {
+                expected: tiling.len(),
+                down: tiling.maps_down(),
+                across: tiling.maps_across(),
+                got: maps.len(),
+            });
+        }
+        for (k, m) in maps.iter().enumerate() {
+            if (m.rows(), m.cols()) != (tiling.map_rows(), tiling.map_cols()) {
+                return Err(TopoError::MapSize {
+                    map: k,
+                    rows: tiling.map_rows(),
+                    cols: tiling.map_cols(),
+                    got_rows: m.rows(),
+                    got_cols: m.cols(),
+                });
+            }
+        }
+        let grid = tiling.assemble(maps)?;
+        World::build(tiling.clone(), grid, via_points, features, config)
+    }
+
+    /// Builds a world by splitting one large grid into maps of
+    /// `map_rows × map_cols` cells (the paper's 50×50 by default elsewhere).
+    /// A grid that is not a whole number of maps is padded at the bottom and
+    /// right with obstacle cells.
+    ///
+    /// # Errors
+    /// As [`World::new`].
+    pub fn split(
+        grid: &Grid,
+        map_rows: usize,
+        map_cols: usize,
+        via_points: &[PointSpec],
+        features: &[PointSpec],
+        config: &WorldConfig,
+    ) -> Result<World, TopoError> {
+        let tiling = Tiling::covering(grid.rows(), grid.cols(), map_rows, map_cols)?;
+        let padded = tiling.pad(grid)?;
+        World::build(tiling, padded, via_points, features, config)
+    }
+
+    fn build(
+        tiling: Tiling,
+        grid: Grid,
+        via_specs: &[PointSpec],
+        feature_specs: &[PointSpec],
+        config: &WorldConfig,
+    ) -> Result<World, TopoError> {
+        if !(config.sensing_radius > 0.0 && config.sensing_radius.is_finite()) {
+            return Err(TopoError::InvalidParameter {
+                name: "sensing_radius",
+                value: config.sensing_radius,
+                expected: "a finite number of cells > 0",
+            });
+        }
+        validate_points(&grid, ItemKind::ViaPoint, via_specs)?;
+        validate_points(&grid, ItemKind::Feature, feature_specs)?;
+
+        let symbolic = Arc::new(
+            GridSymbolic::new(tiling.map_rows() + 2, tiling.map_cols() + 2).map_err(|source| {
+                TopoError::Harmonic {
+                    map: MapId(0),
+                    source,
+                }
+            })?,
+        );
+        let map_ids: Vec<MapId> = tiling.map_ids().collect();
+        let built: Vec<(Domain, Vec<Edge>)> = map_ids
+            .par_iter()
+            .map(|&map| build_domain(&tiling, &grid, map, via_specs, &symbolic))
+            .collect::<Result<_, _>>()?;
+
+        // Membership, and the best controller per pair over shared maps.
+        let mut via_points: Vec<ViaPoint> = via_specs
+            .iter()
+            .map(|p| ViaPoint {
+                name: p.name.clone(),
+                cell: p.cell,
+                maps: Vec::new(),
+            })
+            .collect();
+        let mut candidates: Vec<Edge> = Vec::new();
+        let mut domains = Vec::with_capacity(built.len());
+        for (domain, edges) in built {
+            for &v in &domain.members {
+                via_points[v.get()].maps.push(domain.map);
+            }
+            candidates.extend(edges);
+            domains.push(domain);
+        }
+        candidates.sort_by(|a, b| {
+            (a.from, a.to)
+                .cmp(&(b.from, b.to))
+                .then(a.length.total_cmp(&b.length))
+                .then(a.map.cmp(&b.map))
+        });
+        candidates.dedup_by(|later, first| (later.from, later.to) == (first.from, first.to));
+
+        let n = via_points.len();
+        let mut offsets = vec![0u32; n + 1];
+        for e in &candidates {
+            offsets[e.from.get() + 1] += 1;
+        }
+        for s in 0..n {
+            offsets[s + 1] += offsets[s];
+        }
+        let actions = candidates.iter().map(|e| e.to.action()).collect();
+        let lengths = candidates.iter().map(|e| e.length).collect();
+
+        let features: Vec<Feature> = feature_specs
+            .iter()
+            .map(|p| Feature {
+                name: p.name.clone(),
+                cell: p.cell,
+            })
+            .collect();
+        let r2 = config.sensing_radius * config.sensing_radius;
+        let sees = via_points
+            .iter()
+            .map(|v| {
+                features
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, f)| {
+                        let (dr, dc) = (
+                            v.cell.row.abs_diff(f.cell.row),
+                            v.cell.col.abs_diff(f.cell.col),
+                        );
+                        ((dr * dr + dc * dc) as f64) <= r2 && line_of_sight(&grid, v.cell, f.cell)
+                    })
+                    .map(|(k, _)| FeatureId(k as u32))
+                    .collect()
+            })
+            .collect();
+
+        Ok(World {
+            tiling,
+            grid,
+            via_points,
+            features,
+            domains,
+            offsets,
+            actions,
+            lengths,
+            edges: candidates,
+            sees,
+            config: *config,
+        })
+    }
+
+    /// The tiling of the world into maps.
+    pub fn tiling(&self) -> &Tiling {
+        &self.tiling
+    }
+
+    /// The whole world as one grid (global cells).
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The parameters the world was built with.
+    pub fn config(&self) -> &WorldConfig {
+        &self.config
+    }
+
+    /// The via-points, indexed by [`ViaPointId`].
+    pub fn via_points(&self) -> &[ViaPoint] {
+        &self.via_points
+    }
+
+    /// One via-point.
+    ///
+    /// # Panics
+    /// If `id` is not a via-point of this world.
+    pub fn via_point(&self, id: ViaPointId) -> &ViaPoint {
+        &self.via_points[id.get()]
+    }
+
+    /// Number of via-points (states).
+    pub fn via_point_count(&self) -> usize {
+        self.via_points.len()
+    }
+
+    /// All via-point ids, ascending.
+    pub fn via_point_ids(&self) -> impl Iterator<Item = ViaPointId> + use<> {
+        (0..self.via_points.len() as u32).map(ViaPointId)
+    }
+
+    /// The via-point called `name`, or an error naming the closest known
+    /// names.
+    pub fn via_point_id(&self, name: &str) -> Result<ViaPointId, TopoError> {
+        self.via_points
+            .iter()
+            .position(|v| v.name == name)
+            .map(|i| ViaPointId(i as u32))
+            .ok_or_else(|| {
+                unknown(
+                    ItemKind::ViaPoint,
+                    name,
+                    self.via_points.iter().map(|v| v.name.as_str()),
+                )
+            })
+    }
+
+    /// The visual features, indexed by [`FeatureId`].
+    pub fn features(&self) -> &[Feature] {
+        &self.features
+    }
+
+    /// One feature.
+    ///
+    /// # Panics
+    /// If `id` is not a feature of this world.
+    pub fn feature(&self, id: FeatureId) -> &Feature {
+        &self.features[id.get()]
+    }
+
+    /// The feature called `name`, or an error naming the known names.
+    pub fn feature_id(&self, name: &str) -> Result<FeatureId, TopoError> {
+        self.features
+            .iter()
+            .position(|f| f.name == name)
+            .map(|i| FeatureId(i as u32))
+            .ok_or_else(|| {
+                unknown(
+                    ItemKind::Feature,
+                    name,
+                    self.features.iter().map(|f| f.name.as_str()),
+                )
+            })
+    }
+
+    /// The actions applicable at `s`, ascending by target. Their number is
+    /// the paper's `n_s`.
+    pub fn actions(&self, s: ViaPointId) -> &[ActionId] {
+        &self.actions[self.csr().range(s)]
+    }
+
+    /// Whether `a` is applicable at `s`.
+    pub fn is_applicable(&self, s: ViaPointId, a: ActionId) -> bool {
+        self.actions(s).binary_search(&a).is_ok()
+    }
+
+    /// The controller path of the pair `(s, a)`, if applicable.
+    pub fn edge(&self, s: ViaPointId, a: ActionId) -> Option<&Edge> {
+        let range = self.csr().range(s);
+        let k = self.actions[range.clone()].binary_search(&a).ok()?;
+        Some(&self.edges[range.start + k])
+    }
+
+    /// The pair `(s, a)`, or [`TopoError::NotApplicable`] naming both.
+    pub fn applicable_edge(&self, s: ViaPointId, a: ActionId) -> Result<&Edge, TopoError> {
+        self.edge(s, a).ok_or_else(|| TopoError::NotApplicable {
+            from: self.via_point(s).name.clone(),
+            to: self.via_point(a.target()).name.clone(),
+        })
+    }
+
+    /// Every applicable pair, in CSR order (by state, then target).
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
+    /// Number of applicable state-action pairs (controllers built).
+    pub fn controller_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// The via-points one controller away from `s`, ascending.
+    pub fn neighbours(&self, s: ViaPointId) -> impl Iterator<Item = ViaPointId> + '_ {
+        self.actions(s).iter().map(|a| a.target())
+    }
+
+    /// The compact adjacency, for learners.
+    pub fn csr(&self) -> Csr<'_> {
+        Csr {
+            offsets: &self.offsets,
+            actions: &self.actions,
+            lengths: &self.lengths,
+        }
+    }
+
+    /// A path with the fewest controller executions from `from` to `to`
+    /// (breadth-first; among equally short paths, the one that is smallest
+    /// when compared state by state from the goal back). `None` when `to`
+    /// cannot be reached.
+    pub fn fewest_hops(&self, from: ViaPointId, to: ViaPointId) -> Option<Vec<ViaPointId>> {
+        let n = self.via_points.len();
+        let mut parent = vec![u32::MAX; n];
+        parent[from.get()] = from.0;
+        let mut queue = std::collections::VecDeque::from([from]);
+        while let Some(s) = queue.pop_front() {
+            if s == to {
+                break;
+            }
+            for t in self.neighbours(s) {
+                if parent[t.get()] == u32::MAX {
+                    parent[t.get()] = s.0;
+                    queue.push_back(t);
+                }
+            }
+        }
+        if parent[to.get()] == u32::MAX {
+            return None;
+        }
+        let mut path = vec![to];
+        let mut here = to;
+        while here != from {
+            here = ViaPointId(parent[here.get()]);
+            path.push(here);
+        }
+        path.reverse();
+        Some(path)
+    }
+
+    /// Connected components of the connectivity graph (applicability is
+    /// symmetric), as one label per via-point, numbered from 0 in order of
+    /// their smallest via-point.
+    pub fn components(&self) -> Vec<u32> {
+        let n = self.via_points.len();
+        let mut label = vec![u32::MAX; n];
+        let mut next = 0;
+        for start in 0..n {
+            if label[start] != u32::MAX {
+                continue;
+            }
+            label[start] = next;
+            let mut stack = vec![ViaPointId(start as u32)];
+            while let Some(s) = stack.pop() {
+                for t in self.neighbours(s) {
+                    if label[t.get()] == u32::MAX {
+                        label[t.get()] = next;
+                        stack.push(t);
+                    }
+                }
+            }
+            next += 1;
+        }
+        label
+    }
+
+    /// The features seen from via-point `v` (ground truth of the sensing
+    /// model; a learner discovers them through a
+    /// [`FeatureModel`](crate::FeatureModel)).
+    pub fn sees(&self, v: ViaPointId) -> &[FeatureId] {
+        &self.sees[v.get()]
+    }
+
+    /// Whether feature `f` is seen from cell `from`: within the sensing
+    /// radius and in line of sight ([`line_of_sight`](crate::line_of_sight)).
+    pub fn sees_from(&self, from: Cell, f: FeatureId) -> bool {
+        let cell = self.feature(f).cell;
+        let (dr, dc) = (from.row.abs_diff(cell.row), from.col.abs_diff(cell.col));
+        let r = self.config.sensing_radius;
+        ((dr * dr + dc * dc) as f64) <= r * r && line_of_sight(&self.grid, from, cell)
+    }
+
+    /// The domain (map + halo) of `map`.
+    pub(crate) fn domain(&self, map: MapId) -> &Domain {
+        &self.domains[map.0 as usize]
+    }
+}
+
+fn unknown<'a>(kind: ItemKind, name: &str, known: impl Iterator<Item = &'a str>) -> TopoError {
+    let known: Vec<&str> = known.collect();
+    let close: Vec<&str> = known
+        .iter()
+        .copied()
+        .filter(|k| k.contains(name) || name.contains(*k))
+        .take(3)
+        .collect();
+    let hint = if !close.is_empty() {
+        format!(
+            ", did you mean {}?",
+            close
+                .iter()
+                .map(|k| format!("{k:?}"))
+                .collect::<Vec<_>>()
+                .join(" or ")
+        )
+    } else if known.is_empty() {
+        format!(": the world has no {kind}s")
+    } else if known.len() <= 12 {
+        format!(": known {kind}s are {}", known.join(", "))
+    } else {
+        format!(
+            ": the world has {} {kind}s, e.g. {}",
+            known.len(),
+            known[..6].join(", ")
+        )
+    };
+    TopoError::UnknownName {
+        kind,
+        name: name.to_string(),
+        hint,
+    }
+}
+
+fn validate_points(grid: &Grid, kind: ItemKind, points: &[PointSpec]) -> Result<(), TopoError> {
+    let mut names: Vec<&str> = Vec::with_capacity(points.len());
+    for p in points {
+        if !valid_name(&p.name) {
+            return Err(TopoError::InvalidName {
+                kind,
+                name: p.name.clone(),
+            });
+        }
+        if !grid.contains(p.cell) {
+            return Err(TopoError::OutsideWorld {
+                kind,
+                name: p.name.clone(),
+                cell: p.cell,
+                rows: grid.rows(),
+                cols: grid.cols(),
+            });
+        }
+        if !grid.is_free(p.cell) {
+            return Err(TopoError::OnObstacle {
+                kind,
+                name: p.name.clone(),
+                cell: p.cell,
+            });
+        }
+        names.push(&p.name);
+    }
+    names.sort_unstable();
+    if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+        return Err(TopoError::DuplicateName {
+            kind,
+            name: w[0].to_string(),
+        });
+    }
+    Ok(())
+}
+
+/// The domain grid of `map`: the map and its one-cell halo (ring corners
+/// and cells outside the world are obstacles).
+fn domain_grid(tiling: &Tiling, grid: &Grid, map: MapId) -> (Cell, Grid) {
+    let origin = tiling.map_origin(map);
+    let (rows, cols) = (tiling.map_rows() + 2, tiling.map_cols() + 2);
+    let domain = Grid::from_fn(rows, cols, |c| {
+        let corner = (c.row == 0 || c.row == rows - 1) && (c.col == 0 || c.col == cols - 1);
+        let global = (origin.row + c.row)
+            .checked_sub(1)
+            .zip((origin.col + c.col).checked_sub(1));
+        match global {
+            Some((r, col)) if !corner && grid.is_free(Cell::new(r, col)) => Occupancy::Free,
+            _ => Occupancy::Obstacle,
+        }
+    });
+    (origin, domain)
+}
+
+fn build_domain(
+    tiling: &Tiling,
+    grid: &Grid,
+    map: MapId,
+    via_points: &[PointSpec],
+    symbolic: &Arc<GridSymbolic>,
+) -> Result<(Domain, Vec<Edge>), TopoError> {
+    let (origin, dgrid) = domain_grid(tiling, grid, map);
+    let mut domain = Domain {
+        map,
+        origin,
+        grid: dgrid,
+        members: Vec::new(),
+        fields: Vec::new(),
+    };
+    let mut locals = Vec::new();
+    for (k, p) in via_points.iter().enumerate() {
+        if let Some(local) = domain.to_local(p.cell).filter(|&l| domain.grid.is_free(l)) {
+            domain.members.push(ViaPointId(k as u32));
+            locals.push(local);
+        }
+    }
+    let mut edges = Vec::new();
+    if domain.members.is_empty() {
+        return Ok((domain, edges));
+    }
+    let harmonic = |source: HarmonicError| TopoError::Harmonic { map, source };
+    let solver = DirectSolver::with_symbolic(Arc::clone(symbolic), &domain.grid, Par::Seq)
+        .map_err(harmonic)?;
+    domain.fields = solver.fields(&locals).map_err(harmonic)?;
+    let components = solver.components();
+    for (i, &s) in domain.members.iter().enumerate() {
+        for (j, &t) in domain.members.iter().enumerate() {
+            if i == j || !components.connected(locals[i], locals[j]) {
+                continue;
+            }
+            let path = domain.fields[j].descend(locals[i]).map_err(|source| {
+                TopoError::ControllerFailed {
+                    from: via_points[s.get()].name.clone(),
+                    to: via_points[t.get()].name.clone(),
+                    map,
+                    source,
+                }
+            })?;
+            edges.push(Edge {
+                from: s,
+                to: t,
+                map,
+                cells: path.cells.iter().map(|&c| domain.to_global(c)).collect(),
+                length: path.length,
+            });
+        }
+    }
+    Ok((domain, edges))
+}
+
+/// Linkage via-points placed automatically on a world split from one grid:
+/// one at the middle of each maximal run of facing free cell pairs along
+/// every shared border, on the upper/left map's side. Named
+/// `link-FIRST-SECOND-K` (map ids, then the run's index along the border).
+pub fn auto_linkage(grid: &Grid, tiling: &Tiling) -> Vec<PointSpec> {
+    let mut out = Vec::new();
+    for border in tiling.borders() {
+        let mut runs: Vec<Vec<Cell>> = Vec::new();
+        let mut current: Vec<Cell> = Vec::new();
+        for &(a, b) in &border.cells {
+            if grid.is_free(a) && grid.is_free(b) {
+                current.push(a);
+            } else if !current.is_empty() {
+                runs.push(std::mem::take(&mut current));
+            }
+        }
+        if !current.is_empty() {
+            runs.push(current);
+        }
+        for (k, run) in runs.iter().enumerate() {
+            let cell = run[(run.len() - 1) / 2];
+            out.push(PointSpec {
+                name: format!("link-{}-{}-{}", border.first.0, border.second.0, k),
+                cell,
+            });
+        }
+    }
+    out
+}
