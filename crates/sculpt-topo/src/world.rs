@@ -253,7 +253,7 @@ impl World {
             }
         }
         let grid = tiling.assemble(maps)?;
-        World::build(tiling.clone(), grid, via_points, features, config)
+        World::build(*tiling, grid, via_points, features, config)
     }
 
     /// Builds a world by splitting one large grid into maps of
