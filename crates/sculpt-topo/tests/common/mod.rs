@@ -31,3 +31,37 @@ pub fn turtlebot_world() -> World {
     let via = turtlebot_linkage(&grid);
     World::split(&grid, 50, 50, &via, &[], &WorldConfig::PAPER).unwrap()
 }
+
+/// The paper's Figure-2 world (`scenarios/worlds/paper`): four 50×50 maps,
+/// 2×2, with its via-points and features; text loaded before any timing.
+pub struct PaperWorldData {
+    pub tiling: Tiling,
+    pub maps: Vec<Grid>,
+    pub points: sculpt_topo::PointList,
+}
+
+pub fn paper_data() -> PaperWorldData {
+    let dir = repo_path("scenarios/worlds/paper");
+    let maps = (0..4)
+        .map(|k| sculpt_grid::load_text(format!("{dir}/map-{k}.txt")).expect("paper map loads"))
+        .collect();
+    let text = std::fs::read_to_string(format!("{dir}/points.txt")).expect("points.txt");
+    let points = sculpt_topo::PointList::parse(&text, "points.txt").expect("points parse");
+    PaperWorldData {
+        tiling: Tiling::new(100, 100, 50, 50).unwrap(),
+        maps,
+        points,
+    }
+}
+
+pub fn paper_world() -> World {
+    let d = paper_data();
+    World::new(
+        &d.tiling,
+        &d.maps,
+        &d.points.via_points,
+        &d.points.features,
+        &WorldConfig::PAPER,
+    )
+    .unwrap()
+}
