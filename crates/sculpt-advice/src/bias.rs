@@ -1,5 +1,7 @@
 //! The paper's bias function.
 
+use std::collections::BTreeMap;
+
 use crate::{AdviceError, Graph, PairId, StateId};
 
 /// `bias_T(s, a)` for one task: an integer per state-action pair.
@@ -10,20 +12,23 @@ use crate::{AdviceError, Graph, PairId, StateId};
 /// state always sum to zero, and recommending every action at `s` equally
 /// often leaves them all zero (an advisor who recommends everything knows
 /// nothing).
-#[derive(Clone, Debug, PartialEq, Eq)]
+///
+/// Stored sparsely: only the rows of states that received advice, so a
+/// graph of millions of pairs with a handful of recommendations costs
+/// nothing per pair.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Bias {
-    values: Vec<i64>,
+    /// Pair index → bias, for every pair of every advised state.
+    entries: BTreeMap<u32, i64>,
 }
 
 impl Bias {
-    /// All zero, for `graph`'s pairs.
-    pub fn new(graph: &Graph) -> Bias {
-        Bias {
-            values: vec![0; graph.pair_count()],
-        }
+    /// All zero.
+    pub fn new() -> Bias {
+        Bias::default()
     }
 
-    /// Records one recommendation of `(s, a^t)`.
+    /// Records one recommendation of `(s, a^t)`; returns its pair.
     ///
     /// # Errors
     /// [`AdviceError::NotApplicable`] (or an unknown state).
@@ -38,33 +43,48 @@ impl Bias {
         Ok(k)
     }
 
-    /// Records one recommendation of pair `k` (assumed to be of `graph`).
+    /// Records one recommendation of pair `k`, which must be a pair of
+    /// `graph`.
+    ///
+    /// # Panics
+    /// If `k` is out of range for `graph`.
     pub fn recommend_pair(&mut self, graph: &Graph, k: PairId) {
+        assert!(k.get() < graph.pair_count(), "pair {} out of range", k.0);
         let s = graph.source(k);
         let n_s = graph.n_actions(s) as i64;
         for j in graph.pairs(s) {
-            self.values[j] += if j == k.get() { n_s - 1 } else { -1 };
+            *self.entries.entry(j as u32).or_insert(0) += if j == k.get() { n_s - 1 } else { -1 };
         }
     }
 
     /// `bias(k)`.
     #[inline]
     pub fn get(&self, k: PairId) -> i64 {
-        self.values[k.get()]
+        self.entries.get(&k.0).copied().unwrap_or(0)
     }
 
-    /// All values, in pair order.
-    pub fn values(&self) -> &[i64] {
-        &self.values
+    /// The pairs of the advised states with their bias (zeros included),
+    /// ascending by pair.
+    pub fn entries(&self) -> impl Iterator<Item = (PairId, i64)> + '_ {
+        self.entries.iter().map(|(&k, &b)| (PairId(k), b))
+    }
+
+    /// The bias of every pair of `graph`, dense, in pair order.
+    pub fn to_dense(&self, graph: &Graph) -> Vec<i64> {
+        let mut v = vec![0; graph.pair_count()];
+        for (&k, &b) in &self.entries {
+            v[k as usize] = b;
+        }
+        v
     }
 
     /// Whether every bias is zero.
     pub fn is_zero(&self) -> bool {
-        self.values.iter().all(|&b| b == 0)
+        self.entries.values().all(|&b| b == 0)
     }
 
     /// `Σ_a bias(s, a)`: always 0.
     pub fn sum_at(&self, graph: &Graph, s: StateId) -> i64 {
-        graph.pairs(s).map(|j| self.values[j]).sum()
+        graph.pairs(s).map(|j| self.get(PairId(j as u32))).sum()
     }
 }

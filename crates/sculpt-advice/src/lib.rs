@@ -23,9 +23,9 @@
 //!
 //! // State 0 has three actions: to 1, 2 and 3.
 //! let graph = Graph::from_adjacency(&[vec![1, 2, 3], vec![], vec![], vec![]])?;
-//! let mut bias = Bias::new(&graph);
+//! let mut bias = Bias::new();
 //! let k = bias.recommend(&graph, StateId(0), StateId(2))?;
-//! assert_eq!(bias.values(), [-1, 2, -1]); // n_s − 1 = 2 for the advised pair
+//! assert_eq!(bias.to_dense(&graph), [-1, 2, -1]); // n_s − 1 = 2 for the advised pair
 //! assert_eq!(bias.sum_at(&graph, StateId(0)), 0);
 //!
 //! let ctx = PairContext { bias: bias.get(k), gamma: 0.9, q: 50.0, max_q_other: 60.0, max_q: 60.0, task_reward: 0.0 };

@@ -4,7 +4,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use crate::AdviceError;
+use crate::{AdviceError, Bias, Graph};
 
 /// `ω*(x) = x / (1 + x)`: the weight of a positive bias; it tends to 1.
 #[inline]
@@ -190,13 +190,12 @@ fn paper(ctx: &PairContext, bound_only: f64, k: f64) -> f64 {
 }
 
 /// The potentials `Φ(t) = k · ω*(β(t))` of [`RewardModel::Potential`], one per
-/// state, from the positive biases of the pairs leading into each state
-/// (`targets[j]` is pair `j`'s target).
-pub fn potentials(k: f64, states: usize, targets: &[u32], bias: &[i64]) -> Vec<f64> {
-    let mut beta = vec![0i64; states];
-    for (&t, &b) in targets.iter().zip(bias) {
+/// state, where `β(t)` sums the positive biases of the pairs leading into `t`.
+pub fn potentials(k: f64, graph: &Graph, bias: &Bias) -> Vec<f64> {
+    let mut beta = vec![0i64; graph.states()];
+    for (pair, b) in bias.entries() {
         if b > 0 {
-            beta[t as usize] += b;
+            beta[graph.target(pair).get()] += b;
         }
     }
     beta.into_iter()

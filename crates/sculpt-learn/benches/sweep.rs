@@ -1,0 +1,102 @@
+//! Sweeps of LEARN-WITH-USER-REWARDS on random graphs of 1e4, 1e5 and 1e6
+//! states × 4 actions (target: ≤ 15 ms per sweep at 1e6 states, ≤ 150 MB
+//! for that graph with its tables).
+//!
+//! Graphs are seeded (xoshiro256++), built before timing; each state has 4
+//! distinct random successors, success probabilities in [0.5, 1], goal
+//! state 0, a handful of advised pairs. The resident memory after building
+//! the 1e6 learner is printed from `/proc/self/status` where available.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use sculpt_advice::{Advice, Graph, RewardModel, StateId};
+use sculpt_learn::{LearnParams, Probabilities, Task, TaskLearner, Update};
+
+fn random_graph(n: usize, degree: usize, seed: u64) -> (Graph, Probabilities) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut offsets = Vec::with_capacity(n + 1);
+    let mut targets = Vec::with_capacity(n * degree);
+    offsets.push(0u32);
+    let mut row = Vec::with_capacity(degree);
+    for s in 0..n as u32 {
+        row.clear();
+        while row.len() < degree {
+            let t = rng.random_range(0..n as u32);
+            if t != s && !row.contains(&t) {
+                row.push(t);
+            }
+        }
+        row.sort_unstable();
+        targets.extend_from_slice(&row);
+        offsets.push(targets.len() as u32);
+    }
+    let p = (0..targets.len())
+        .map(|_| rng.random_range(0.5..=1.0))
+        .collect();
+    let graph = Graph::from_csr(offsets, targets).unwrap();
+    let p = Probabilities::new(&graph, p).unwrap();
+    (graph, p)
+}
+
+fn resident_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+fn sweeps(c: &mut Criterion) {
+    let mut group = c.benchmark_group("sweep");
+    group
+        .warm_up_time(Duration::from_secs(2))
+        .measurement_time(Duration::from_secs(6));
+    for n in [10_000usize, 100_000, 1_000_000] {
+        let before = resident_mb();
+        let (graph, p) = random_graph(n, 4, 42);
+        let task = Task::reach(StateId(1), StateId(0));
+        for update in [Update::Synchronous, Update::InPlace] {
+            let params = LearnParams {
+                update,
+                ..LearnParams::PAPER
+            };
+            let mut learner =
+                TaskLearner::new(&graph, task.clone(), params, RewardModel::Paper).unwrap();
+            for s in (1..n as u32).step_by(n / 8) {
+                let t = graph.targets(StateId(s))[0];
+                learner
+                    .advise(
+                        &Advice::Pair {
+                            state: StateId(s),
+                            target: StateId(t),
+                        },
+                        &p,
+                    )
+                    .unwrap();
+            }
+            if n == 1_000_000 && update == Update::Synchronous {
+                if let (Some(a), Some(b)) = (before, resident_mb()) {
+                    eprintln!(
+                        "1e6 states × 4 actions: graph + P + learner tables = {:.0} MB resident",
+                        b - a
+                    );
+                }
+            }
+            // Sanity: values grow from the goal.
+            for _ in 0..3 {
+                learner.sweep(&p).unwrap();
+            }
+            assert!(learner.q_values().iter().any(|&q| q > 0.0));
+            group.bench_with_input(BenchmarkId::new(format!("{update:?}"), n), &n, |b, _| {
+                b.iter(|| black_box(learner.sweep(black_box(&p)).unwrap()))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, sweeps);
+criterion_main!(benches);
