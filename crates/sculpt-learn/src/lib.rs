@@ -8,6 +8,9 @@
 //!   policy and path with loop and dead-end detection, and the sweeps needed
 //!   to settle on the final route.
 //! - [`sweep_all`]: several tasks at once, in parallel (rayon).
+//! - [`explore`]: `P(t | s, a^t)` learnt from executions in
+//!   `sculpt-topo`'s simulator ([`Counts`] with a Beta prior, ε-greedy
+//!   episodes from the start), and targets given as visual features.
 //!
 //! No I/O. Deterministic.
 //!
@@ -35,10 +38,15 @@
 
 mod engine;
 mod error;
+mod explore;
 mod task;
 
 pub use crate::engine::{GreedyPath, HistoryRow, PathEnd, RunReport, SweepReport, TaskLearner};
 pub use crate::error::LearnError;
+pub use crate::explore::{
+    Counts, ExploreParams, ExploreReport, Target, estimate_probabilities, explore, graph_of,
+    model_probabilities,
+};
 pub use crate::task::{LearnParams, Probabilities, Task, Update};
 
 use rayon::prelude::*;
