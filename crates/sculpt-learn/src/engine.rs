@@ -133,7 +133,7 @@ pub struct TaskLearner<'g> {
 }
 
 /// Rows of this many states are one parallel work item.
-const CHUNK: usize = 16 * 1024;
+const CHUNK: usize = 4096;
 
 impl<'g> TaskLearner<'g> {
     /// A learner for `task` on `graph`, with `Q = 0` and no advice.
@@ -471,8 +471,13 @@ impl<'g> TaskLearner<'g> {
                 }
                 max_dq = chunks
                     .into_par_iter()
-                    .map(|(s0, qa, wa)| {
+                    .map_init(Vec::new, |gathered: &mut Vec<f64>, (s0, qa, wa)| {
                         let base = offsets[s0] as usize;
+                        // Gather the successors' values first: independent
+                        // loads, many in flight (the random reads dominate).
+                        let end = base + qa.len();
+                        gathered.clear();
+                        gathered.extend(targets[base..end].iter().map(|&t| w_old[t as usize]));
                         let mut dq = 0.0f64;
                         for (i, w_new) in wa.iter_mut().enumerate() {
                             let s = s0 + i;
@@ -480,12 +485,11 @@ impl<'g> TaskLearner<'g> {
                                 continue;
                             }
                             let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
-                            let (best, d) = dense_row(
+                            let (best, d) = dense_row_gathered(
                                 &mut qa[a - base..b - base],
-                                &targets[a..b],
+                                &gathered[a - base..b - base],
                                 &p[a..b],
                                 gamma,
-                                w_old,
                             );
                             *w_new = into[s] + gamma * best;
                             dq = dq.max(d);
@@ -694,6 +698,20 @@ impl<'g> TaskLearner<'g> {
             states.push(here);
         }
     }
+}
+
+/// [`dense_row`] with the successors' `w` already gathered.
+#[inline]
+fn dense_row_gathered(q: &mut [f64], wt: &[f64], p: &[f64], gamma: f64) -> (f64, f64) {
+    let mut best = f64::NEG_INFINITY;
+    let mut dq = 0.0f64;
+    for ((qk, &w), &pk) in q.iter_mut().zip(wt).zip(p) {
+        let new = pk * w + (1.0 - pk) * gamma * *qk;
+        dq = dq.max((new - *qk).abs());
+        *qk = new;
+        best = best.max(new);
+    }
+    (if q.is_empty() { 0.0 } else { best }, dq)
 }
 
 /// The plain update of a row without advice or intermediate rewards; returns
