@@ -4,8 +4,9 @@
 //!
 //! Graphs are seeded (xoshiro256++), built before timing; each state has 4
 //! distinct random successors, success probabilities in [0.5, 1], goal
-//! state 0, a handful of advised pairs. The resident memory after building
-//! the 1e6 learner is printed from `/proc/self/status` where available.
+//! state 0, a handful of advised pairs. The memory of the 1e6 graph with its
+//! tables is printed, counted exactly and as the process's peak resident
+//! size (`/proc/self/status`).
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -42,9 +43,9 @@ fn random_graph(n: usize, degree: usize, seed: u64) -> (Graph, Probabilities) {
     (graph, p)
 }
 
-fn resident_mb() -> Option<f64> {
+fn peak_resident_mb() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb / 1024.0)
 }
@@ -55,7 +56,6 @@ fn sweeps(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(2))
         .measurement_time(Duration::from_secs(6));
     for n in [10_000usize, 100_000, 1_000_000] {
-        let before = resident_mb();
         let (graph, p) = random_graph(n, 4, 42);
         let task = Task::reach(StateId(1), StateId(0));
         for update in [Update::Synchronous, Update::InPlace] {
@@ -77,19 +77,26 @@ fn sweeps(c: &mut Criterion) {
                     )
                     .unwrap();
             }
-            if n == 1_000_000 && update == Update::Synchronous {
-                if let (Some(a), Some(b)) = (before, resident_mb()) {
-                    eprintln!(
-                        "1e6 states × 4 actions: graph + P + learner tables = {:.0} MB resident",
-                        b - a
-                    );
-                }
-            }
             // Sanity: values grow from the goal.
             for _ in 0..3 {
                 learner.sweep(&p).unwrap();
             }
             assert!(learner.q_values().iter().any(|&q| q > 0.0));
+            if n == 1_000_000 && update == Update::Synchronous {
+                let (offsets, targets) = graph.csr();
+                let graph_bytes = (offsets.len() + targets.len()) * 4;
+                let p_bytes = p.len() * 8;
+                let mb = |b: usize| b as f64 / 1e6;
+                eprintln!(
+                    "1e6 states × 4 actions: graph {:.1} MB + P {:.1} MB + learner tables {:.1} MB = {:.1} MB; \
+                     peak resident {:.0} MB",
+                    mb(graph_bytes),
+                    mb(p_bytes),
+                    mb(learner.table_bytes()),
+                    mb(graph_bytes + p_bytes + learner.table_bytes()),
+                    peak_resident_mb().unwrap_or(f64::NAN)
+                );
+            }
             group.bench_with_input(BenchmarkId::new(format!("{update:?}"), n), &n, |b, _| {
                 b.iter(|| black_box(learner.sweep(black_box(&p)).unwrap()))
             });

@@ -188,6 +188,24 @@ impl<'g> TaskLearner<'g> {
         Ok(learner)
     }
 
+    /// Bytes of heap this learner owns (its tables; not the graph nor the
+    /// success probabilities, which the caller owns and may share).
+    pub fn table_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let pairs = self.q.capacity() * size_of::<f64>();
+        let states = (self.w.capacity() + self.w_next.capacity() + self.into_reward.capacity())
+            * size_of::<f64>()
+            + (self.goal.capacity() + self.special.capacity()) * size_of::<bool>()
+            + self.special_rows.capacity() * size_of::<u32>()
+            + self
+                .phi
+                .as_ref()
+                .map_or(0, |p| p.capacity() * size_of::<f64>());
+        // B-tree maps: about 40 bytes per entry.
+        let sparse = (self.rv.len() + self.extra.len() + self.bias.entries().count()) * 40;
+        pairs + states + sparse + self.history.capacity() * size_of::<HistoryRow>()
+    }
+
     /// The graph.
     pub fn graph(&self) -> &'g Graph {
         self.graph
