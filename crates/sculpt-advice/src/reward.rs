@@ -98,8 +98,11 @@ pub enum RewardModel {
     /// Baseline: potential-based shaping (Ng, Harada & Russell 1999),
     /// `F(s, a^t) = γ Φ(t) − Φ(s)`, with `Φ(t) = k · ω*(β(t))` where `β(t)`
     /// is the sum of the positive biases of the pairs that lead into `t`
-    /// (how strongly the advisor wants the robot to arrive at `t`). It
-    /// cannot change the optimal policy, so it cannot tune the route either.
+    /// (how strongly the advisor wants the robot to arrive at `t`); `Φ` is 0
+    /// at terminal states (goals, states without actions), and a failed
+    /// controller (a transition from `s` to `s`) earns `(γ − 1) Φ(s)`. Then
+    /// `Q'(s, a) = Q(s, a) − Φ(s)` exactly, so shaping cannot change the
+    /// optimal policy, and cannot tune the route either.
     Potential {
         /// Scale of the potential (≥ 0).
         k: f64,

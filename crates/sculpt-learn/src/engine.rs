@@ -324,6 +324,7 @@ impl<'g> TaskLearner<'g> {
                 self.q[j] = 0.0;
             }
         }
+        self.refresh_special();
         self.recompute_w();
         Ok(())
     }
@@ -427,7 +428,15 @@ impl<'g> TaskLearner<'g> {
             }
         }
         if let RewardModel::Potential { k } = self.model {
-            let phi = potentials(k, self.graph, &self.bias);
+            let mut phi = potentials(k, self.graph, &self.bias);
+            // Terminal states (goals, states without actions) keep Φ = 0, as
+            // the invariance theorem of shaping requires: their value is
+            // fixed at 0 and cannot absorb a shift.
+            for (s, v) in phi.iter_mut().enumerate() {
+                if self.goal[s] || self.graph.n_actions(StateId(s as u32)) == 0 {
+                    *v = 0.0;
+                }
+            }
             // Shaping touches every pair out of or into a state with Φ ≠ 0.
             for s in 0..self.graph.states() {
                 let s_id = StateId(s as u32);
@@ -606,7 +615,12 @@ impl<'g> TaskLearner<'g> {
                 },
             };
             let pk = p[k];
-            let new = pk * (self.w[t] + extra + r_user) + (1.0 - pk) * gamma * old[idx];
+            // A failure is a transition from s to s: under potential shaping
+            // it earns F(s, s) = (γ − 1) Φ(s), without which shaping would
+            // not leave the optimal policy unchanged when P < 1.
+            let fail_shaping = self.phi.as_ref().map_or(0.0, |phi| (gamma - 1.0) * phi[s]);
+            let new =
+                pk * (self.w[t] + extra + r_user) + (1.0 - pk) * (fail_shaping + gamma * old[idx]);
             max_dq = max_dq.max((new - old[idx]).abs());
             self.q[k] = new;
             best = best.max(new);

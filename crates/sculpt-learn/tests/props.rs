@@ -271,6 +271,29 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// The potential-shaping baseline leaves the values shifted by the
+    /// potential, `Q'(s, a) = Q(s, a) − Φ(s)` (Ng, Harada & Russell), so it
+    /// cannot change the optimal policy: advice cannot tune the route.
+    #[test]
+    fn potential_shaping_only_shifts_the_values(c in arb_case()) {
+        let plain = learn(&c, Update::Synchronous, RewardModel::Paper, false)?;
+        let shaped = learn(&c, Update::Synchronous, RewardModel::Potential { k: 30.0 }, true)?;
+        let phi = sculpt_advice::potentials(30.0, &c.graph, shaped.bias());
+        for s in 0..c.graph.states() {
+            let s = StateId(s as u32);
+            if plain.is_goal(s) { continue; }
+            for k in c.graph.pairs(s) {
+                let k = PairId(k as u32);
+                let expected = plain.q(k) - phi[s.get()];
+                prop_assert!((shaped.q(k) - expected).abs() <= 1e-7, "pair {:?}: {} vs {}", k, shaped.q(k), expected);
+            }
+        }
+    }
+}
+
 /// Property 5, the bounds matter: the paper's Figure 3, `a → b → goal` and
 /// `b → a`. Recommending `(b, a^a)` unbounded makes the agent cycle `a ↔ b`
 /// forever; bounded, it still goes to the goal.

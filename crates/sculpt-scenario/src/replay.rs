@@ -1,0 +1,498 @@
+//! Replaying a scenario and checking its expectations.
+
+use sculpt_advice::{Advice, PairId, StateId};
+use sculpt_learn::{
+    Counts, HistoryRow, PathEnd, Probabilities, TaskLearner, estimate_probabilities, explore,
+    model_probabilities,
+};
+use sculpt_topo::Simulator;
+
+use crate::error::Locator;
+use crate::{Check, ProbabilitySource, Scenario, ScenarioError, Step};
+
+/// One state-action pair of a phase's converged tables.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairRow {
+    /// The state.
+    pub from: StateId,
+    /// The action's target.
+    pub to: StateId,
+    /// Its success probability (the estimate, when learnt).
+    pub p: f64,
+    /// `r_τ`.
+    pub task_reward: f64,
+    /// The smoothed user reward.
+    pub user_reward: f64,
+    /// The bias.
+    pub bias: i64,
+    /// `Q`.
+    pub q: f64,
+    /// The lower and upper bounds at this `Q`.
+    pub bounds: (f64, f64),
+}
+
+/// A labelled snapshot of the learner.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phase {
+    /// The label of its `Converge`/`Explore` step.
+    pub label: String,
+    /// Whether the reward model keeps user rewards within the bounds.
+    pub bounded: bool,
+    /// The advice given so far, as text.
+    pub advice: Vec<String>,
+    /// Sweeps run so far (all phases).
+    pub sweeps: usize,
+    /// Whether the step's run met the tolerance (exploration: its last
+    /// convergence run).
+    pub converged: bool,
+    /// The greedy path from the start.
+    pub greedy_path: Vec<StateId>,
+    /// How it ended.
+    pub end: PathEnd,
+    /// The goals at that moment (a feature target's resolved via-points).
+    pub goals: Vec<StateId>,
+    /// Controller executions so far (P learnt).
+    pub executions: u64,
+    /// Every pair, in pair order.
+    pub pairs: Vec<PairRow>,
+}
+
+impl Phase {
+    /// Whether the greedy path from the start repeats no state.
+    pub fn loop_free(&self) -> bool {
+        !matches!(self.end, PathEnd::Loop(_))
+    }
+
+    /// Whether it reached a goal.
+    pub fn reached_target(&self) -> bool {
+        self.end == PathEnd::Goal
+    }
+}
+
+/// The outcome of one expectation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// The phase checked.
+    pub phase: String,
+    /// The check, as text.
+    pub check: String,
+    /// Whether it held.
+    pub passed: bool,
+    /// What was seen.
+    pub seen: String,
+}
+
+/// Everything a replay produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Replay {
+    /// The labelled snapshots, in timeline order.
+    pub phases: Vec<Phase>,
+    /// The per-sweep history of the advised pairs.
+    pub history: Vec<HistoryRow>,
+    /// One verdict per expectation.
+    pub verdicts: Vec<Verdict>,
+}
+
+impl Replay {
+    /// Whether every expectation held.
+    pub fn passed(&self) -> bool {
+        self.verdicts.iter().all(|v| v.passed)
+    }
+}
+
+impl Scenario {
+    /// The name of a via-point.
+    pub fn state_name(&self, s: StateId) -> &str {
+        &self.world.via_points()[s.get()].name
+    }
+
+    /// A piece of advice, as text.
+    pub fn describe(&self, a: &Advice) -> String {
+        match *a {
+            Advice::Pair { state, target } => format!(
+                "pair ({}, a^{})",
+                self.state_name(state),
+                self.state_name(target)
+            ),
+            Advice::State { state, from } => match from {
+                Some(f) => format!(
+                    "state {} from {}",
+                    self.state_name(state),
+                    self.state_name(f)
+                ),
+                None => format!("state {}", self.state_name(state)),
+            },
+        }
+    }
+
+    fn locator(&self) -> Locator<'_> {
+        Locator {
+            file: &self.path,
+            text: &self.text,
+        }
+    }
+
+    /// The success probabilities of a known model (the slip model's are
+    /// estimated, 400 runs per pair, seeded).
+    pub fn known_probabilities(&self) -> Result<Probabilities, ScenarioError> {
+        match model_probabilities(&self.world, &self.graph, &self.execution) {
+            Some(p) => Ok(p),
+            None => {
+                estimate_probabilities(&self.world, &self.graph, &self.execution, 400, self.seed)
+                    .map_err(|e| self.locator().near("probabilities:", e.to_string(), ""))
+            }
+        }
+    }
+
+    /// Replays the timeline and checks the expectations.
+    pub fn replay(&self) -> Result<Replay, ScenarioError> {
+        let loc = self.locator();
+        let fail = |e: sculpt_learn::LearnError| loc.at(1, 1, e.to_string(), "");
+        let mut learner = TaskLearner::new(
+            &self.graph,
+            self.task.clone(),
+            self.params,
+            self.model.clone(),
+        )
+        .map_err(fail)?;
+        let mut advice_text = Vec::new();
+        let mut phases = Vec::new();
+        let mut converged_at: Vec<bool> = Vec::new();
+        match &self.probabilities {
+            ProbabilitySource::Known => {
+                let p = self.known_probabilities()?;
+                for step in &self.timeline {
+                    match step {
+                        Step::Converge(label) => {
+                            let report = learner.run(&p).map_err(fail)?;
+                            phases.push(self.snapshot(
+                                label,
+                                &learner,
+                                &p,
+                                &advice_text,
+                                report.converged,
+                                0,
+                            ));
+                            converged_at.push(report.converged);
+                        }
+                        Step::Sweeps(n) => {
+                            for _ in 0..*n {
+                                learner.sweep(&p).map_err(fail)?;
+                            }
+                        }
+                        Step::Explore(..) => unreachable!("rejected at load"),
+                        Step::Advise(a) => {
+                            learner.advise(a, &p).map_err(fail)?;
+                            advice_text.push(self.describe(a));
+                        }
+                    }
+                }
+            }
+            ProbabilitySource::Learnt {
+                prior,
+                explore: schedule,
+            } => {
+                let mut sim = Simulator::new(&self.world, self.execution.clone(), self.seed)
+                    .map_err(|e| loc.near("probabilities:", e.to_string(), ""))?;
+                let mut counts = Counts::new(&self.graph, prior.0, prior.1).map_err(fail)?;
+                for step in &self.timeline {
+                    match step {
+                        Step::Converge(label) => {
+                            let p = counts.probabilities(&self.graph);
+                            let report = learner.run(&p).map_err(fail)?;
+                            phases.push(self.snapshot(
+                                label,
+                                &learner,
+                                &p,
+                                &advice_text,
+                                report.converged,
+                                counts.executions(),
+                            ));
+                            converged_at.push(report.converged);
+                        }
+                        Step::Sweeps(n) => {
+                            let p = counts.probabilities(&self.graph);
+                            for _ in 0..*n {
+                                learner.sweep(&p).map_err(fail)?;
+                            }
+                        }
+                        Step::Explore(episodes, label) => {
+                            let params = sculpt_learn::ExploreParams {
+                                episodes: *episodes,
+                                ..*schedule
+                            };
+                            explore(
+                                &mut learner,
+                                &mut sim,
+                                &mut counts,
+                                self.target,
+                                &params,
+                                None,
+                            )
+                            .map_err(fail)?;
+                            let p = counts.probabilities(&self.graph);
+                            let report = learner.run(&p).map_err(fail)?;
+                            phases.push(self.snapshot(
+                                label,
+                                &learner,
+                                &p,
+                                &advice_text,
+                                report.converged,
+                                counts.executions(),
+                            ));
+                            converged_at.push(report.converged);
+                        }
+                        Step::Advise(a) => {
+                            let p = counts.probabilities(&self.graph);
+                            learner.advise(a, &p).map_err(fail)?;
+                            advice_text.push(self.describe(a));
+                        }
+                    }
+                }
+            }
+        }
+        let history = learner.history().to_vec();
+        let mut verdicts = Vec::new();
+        for e in &self.expect {
+            let phase = phases
+                .iter()
+                .find(|p| p.label == e.phase)
+                .expect("labels were checked at load");
+            verdicts.push(self.check(phase, &e.check)?);
+        }
+        Ok(Replay {
+            phases,
+            history,
+            verdicts,
+        })
+    }
+
+    fn snapshot(
+        &self,
+        label: &str,
+        l: &TaskLearner<'_>,
+        p: &Probabilities,
+        advice: &[String],
+        converged: bool,
+        executions: u64,
+    ) -> Phase {
+        let path = l.greedy_path(self.task.start);
+        let pairs = (0..self.graph.pair_count())
+            .map(|k| {
+                let kid = PairId(k as u32);
+                PairRow {
+                    from: self.graph.source(kid),
+                    to: self.graph.target(kid),
+                    p: p.as_slice()[k],
+                    task_reward: l.task_reward(kid),
+                    user_reward: l.user_reward(kid),
+                    bias: l.bias().get(kid),
+                    q: l.q(kid),
+                    bounds: l.bounds(kid),
+                }
+            })
+            .collect();
+        Phase {
+            label: label.to_string(),
+            bounded: self.model.is_bounded(),
+            advice: advice.to_vec(),
+            sweeps: l.sweeps(),
+            converged,
+            greedy_path: path.states,
+            end: path.end,
+            goals: l.task().goals.clone(),
+            executions,
+            pairs,
+        }
+    }
+
+    fn names(&self, states: &[StateId]) -> String {
+        states
+            .iter()
+            .map(|&s| self.state_name(s))
+            .collect::<Vec<_>>()
+            .join(" → ")
+    }
+
+    fn check(&self, phase: &Phase, check: &Check) -> Result<Verdict, ScenarioError> {
+        let path = self.names(&phase.greedy_path);
+        let end = match phase.end {
+            PathEnd::Goal => "reaches the target".to_string(),
+            PathEnd::Loop(s) => format!("loops back to {}", self.state_name(s)),
+            PathEnd::DeadEnd => "stops at a dead end".to_string(),
+        };
+        let (text, passed, seen) = match check {
+            Check::GreedyPath(want) => (
+                format!("greedy path {}", self.names(want)),
+                &phase.greedy_path == want,
+                format!("{path} ({end})"),
+            ),
+            Check::PassesThrough(s) => (
+                format!("passes through {}", self.state_name(*s)),
+                phase.greedy_path.contains(s),
+                path.clone(),
+            ),
+            Check::Avoids(s) => (
+                format!("avoids {}", self.state_name(*s)),
+                !phase.greedy_path.contains(s),
+                path.clone(),
+            ),
+            Check::Loops => (
+                "the greedy path loops".into(),
+                !phase.loop_free(),
+                format!("{path} ({end})"),
+            ),
+            Check::ReachesTarget => (
+                "reaches the target".into(),
+                phase.reached_target(),
+                format!("{path} ({end})"),
+            ),
+            Check::Converged => (
+                "converged".into(),
+                phase.converged,
+                format!("{} sweeps", phase.sweeps),
+            ),
+            Check::WithinBounds => {
+                let bad: Vec<String> = phase
+                    .pairs
+                    .iter()
+                    .filter(|r| {
+                        (r.user_reward > 0.0 && r.user_reward >= r.bounds.1)
+                            || (r.user_reward < 0.0 && r.user_reward < r.bounds.0 - 1e-9)
+                    })
+                    .map(|r| {
+                        format!(
+                            "({}, a^{}): r_v {:.4} outside ({:.4}, {:.4})",
+                            self.state_name(r.from),
+                            self.state_name(r.to),
+                            r.user_reward,
+                            r.bounds.0,
+                            r.bounds.1
+                        )
+                    })
+                    .collect();
+                let seen = if bad.is_empty() {
+                    "every user reward within its bounds".into()
+                } else {
+                    bad.join("; ")
+                };
+                (
+                    "user rewards within the bounds".into(),
+                    bad.is_empty(),
+                    seen,
+                )
+            }
+            Check::LoopFree => {
+                // From every state with V > 0, the greedy path repeats no state.
+                let looping: Vec<&str> = phase
+                    .pairs
+                    .iter()
+                    .map(|r| r.from)
+                    .collect::<std::collections::BTreeSet<_>>()
+                    .into_iter()
+                    .filter(|&s| self.loops_from(phase, s))
+                    .map(|s| self.state_name(s))
+                    .collect();
+                let seen = if looping.is_empty() {
+                    "no loop".into()
+                } else {
+                    format!("loops from {}", looping.join(", "))
+                };
+                (
+                    "loop-free from every state with V > 0".into(),
+                    looping.is_empty(),
+                    seen,
+                )
+            }
+            Check::SpeedupAtLeast(x) => {
+                let (plain, advised) = self.sweeps_to_route()?;
+                let ratio = plain as f64 / advised.max(1) as f64;
+                (
+                    format!("speed-up at least {x}"),
+                    ratio >= *x,
+                    format!("{plain} sweeps without advice, {advised} with: ×{ratio:.2}"),
+                )
+            }
+        };
+        Ok(Verdict {
+            phase: phase.label.clone(),
+            check: text,
+            passed,
+            seen,
+        })
+    }
+
+    /// Whether the greedy policy of `phase`'s tables loops from `s` (only
+    /// states with `V > 0` count).
+    fn loops_from(&self, phase: &Phase, s: StateId) -> bool {
+        let best = |s: StateId| -> Option<&crate::PairRow> {
+            let range = self.graph.pairs(s);
+            let mut best: Option<&crate::PairRow> = None;
+            for r in &phase.pairs[range] {
+                if best.is_none_or(|b| r.q > b.q) {
+                    best = Some(r);
+                }
+            }
+            best
+        };
+        let is_goal = |s: StateId| phase.goals.contains(&s);
+        match best(s) {
+            Some(r) if r.q > 1e-9 && !is_goal(s) => {}
+            _ => return false,
+        }
+        let mut seen = std::collections::HashSet::from([s]);
+        let mut here = s;
+        while let Some(r) = best(here) {
+            if is_goal(here) {
+                return false;
+            }
+            here = r.to;
+            if is_goal(here) {
+                return false;
+            }
+            if !seen.insert(here) {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Sweeps to settle on the final route from scratch, without advice and
+    /// with the timeline's advice given before the first sweep (known P).
+    pub fn sweeps_to_route(&self) -> Result<(usize, usize), ScenarioError> {
+        let loc = self.locator();
+        let fail = |e: sculpt_learn::LearnError| loc.at(1, 1, e.to_string(), "");
+        let p = match self.probabilities {
+            ProbabilitySource::Known => self.known_probabilities()?,
+            ProbabilitySource::Learnt { .. } => {
+                return Err(loc.near(
+                    "SpeedupAtLeast",
+                    "SpeedupAtLeast needs known P",
+                    "use probabilities: Known(...)",
+                ));
+            }
+        };
+        let mut plain = TaskLearner::new(
+            &self.graph,
+            self.task.clone(),
+            self.params,
+            self.model.clone(),
+        )
+        .map_err(fail)?;
+        let (_, plain_sweeps) = plain.run_until_stable_path(&p).map_err(fail)?;
+        let mut advised = TaskLearner::new(
+            &self.graph,
+            self.task.clone(),
+            self.params,
+            self.model.clone(),
+        )
+        .map_err(fail)?;
+        for step in &self.timeline {
+            if let Step::Advise(a) = step {
+                advised.advise(a, &p).map_err(fail)?;
+            }
+        }
+        let (_, advised_sweeps) = advised.run_until_stable_path(&p).map_err(fail)?;
+        Ok((plain_sweeps, advised_sweeps))
+    }
+}
