@@ -600,12 +600,10 @@ impl World {
 
 fn unknown<'a>(kind: ItemKind, name: &str, known: impl Iterator<Item = &'a str>) -> TopoError {
     let known: Vec<&str> = known.collect();
-    let close: Vec<&str> = known
-        .iter()
-        .copied()
-        .filter(|k| k.contains(name) || name.contains(*k))
-        .take(3)
-        .collect();
+    let near = |k: &str| {
+        k.contains(name) || name.contains(k) || edit_distance(k, name) <= (name.len() / 3).max(1)
+    };
+    let close: Vec<&str> = known.iter().copied().filter(|k| near(k)).take(3).collect();
     let hint = if !close.is_empty() {
         format!(
             ", did you mean {}?",
@@ -631,6 +629,22 @@ fn unknown<'a>(kind: ItemKind, name: &str, known: impl Iterator<Item = &'a str>)
         name: name.to_string(),
         hint,
     }
+}
+
+/// Levenshtein distance between two names (in characters).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
 }
 
 fn validate_points(grid: &Grid, kind: ItemKind, points: &[PointSpec]) -> Result<(), TopoError> {
