@@ -147,3 +147,19 @@ fn errors_are_located_and_explained() {
         "{missing}"
     );
 }
+
+/// The commented example of `docs/scenarios.md` is a valid scenario that
+/// replays.
+#[test]
+fn the_documented_example_loads_and_replays() {
+    let doc = std::fs::read_to_string(root().join("docs/scenarios.md")).unwrap();
+    let start = doc.find("```ron\n").expect("a ron block") + "```ron\n".len();
+    let end = start + doc[start..].find("```").unwrap();
+    let scenario = Scenario::parse(&doc[start..end], &root().join("scenarios/doc-example.ron"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let replay = scenario.replay().unwrap();
+    assert_eq!(replay.phases.len(), 3);
+    for v in &replay.verdicts {
+        assert!(v.passed, "{v:?}");
+    }
+}
