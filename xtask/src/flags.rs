@@ -17,6 +17,16 @@ xflags::xflags! {
             /// `phi` (= 1 - psi; 0 at the goal, 1 on obstacles).
             optional --field field: String
         }
+        /// Replay scenario files: a summary per scenario; exit status 0 when
+        /// every expectation holds, 1 when one fails, 2 on bad input.
+        cmd run {
+            /// Scenario files (RON).
+            repeated files: PathBuf
+            /// Also write the replays as JSON to this file.
+            optional --json json: PathBuf
+        }
+        /// Replay every scenario under `scenarios/` (what CI runs).
+        cmd check {}
         /// Print the harmonic controller's path, one ROW,COL per line, start
         /// first, goal last. Exit status 1 when the goal cannot be reached, 2
         /// on bad input.

@@ -2,14 +2,17 @@
 //! flags, calls the library crates, and prints.
 //!
 //! Exit status: 0 on success, 1 when the command ran but its answer is "no"
-//! (a goal that cannot be reached), 2 on bad input (a missing or malformed
-//! file, a bad cell, a bad flag).
+//! (a goal that cannot be reached, an expectation that failed), 2 on bad
+//! input (a missing or malformed file, a bad cell, a bad flag).
 
 #![allow(clippy::print_stdout)]
 
+mod check;
+mod figures;
 mod flags;
 mod path;
 mod potential;
+mod run;
 
 use std::process::ExitCode;
 
@@ -54,6 +57,8 @@ fn main() -> ExitCode {
     let result = match flags.subcommand {
         flags::XtaskCmd::Potential(cmd) => cmd.run(),
         flags::XtaskCmd::Path(cmd) => cmd.run(),
+        flags::XtaskCmd::Run(cmd) => cmd.run(),
+        flags::XtaskCmd::Check(cmd) => cmd.run(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
