@@ -11,8 +11,6 @@
 //! Non-finite numbers in chart data are an error, not skipped: a NaN reward or
 //! Q-value is a bug upstream that a figure should not hide.
 
-#![allow(dead_code)]
-
 use anyhow::{Context, ensure};
 use std::ops::Range;
 

@@ -27,6 +27,15 @@ xflags::xflags! {
         }
         /// Replay every scenario under `scenarios/` (what CI runs).
         cmd check {}
+        /// Regenerate the paper's results (Figures 3–6, the speed-up of
+        /// learning with advice, report.md and report.json) from the embedded
+        /// default scenario `scenarios/paper.ron`.
+        cmd reproduce-paper {
+            /// Output folder (default target/reproduce-paper).
+            optional --out out: PathBuf
+            /// Seeds for the learnt-P speed-up runs (default 20).
+            optional --seeds seeds: usize
+        }
         /// Print the harmonic controller's path, one ROW,COL per line, start
         /// first, goal last. Exit status 1 when the goal cannot be reached, 2
         /// on bad input.

@@ -12,6 +12,7 @@ mod figures;
 mod flags;
 mod path;
 mod potential;
+mod reproduce_paper;
 mod run;
 
 use std::process::ExitCode;
@@ -59,6 +60,7 @@ fn main() -> ExitCode {
         flags::XtaskCmd::Path(cmd) => cmd.run(),
         flags::XtaskCmd::Run(cmd) => cmd.run(),
         flags::XtaskCmd::Check(cmd) => cmd.run(),
+        flags::XtaskCmd::ReproducePaper(cmd) => cmd.run(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -88,11 +88,6 @@ pub use crate::error::HarmonicError;
 pub use crate::field::{Field, GoalSet, Residual};
 pub use crate::sor::{SorParams, SorReport, SorSolver};
 
-/// The README's code examples, compiled as doctests.
-#[cfg(doctest)]
-#[doc = include_str!("../../../README.md")]
-pub struct ReadmeDoctests;
-
 /// faer, re-exported so that callers choosing a [`faer::Par`] use the same
 /// version as this crate.
 pub use faer;

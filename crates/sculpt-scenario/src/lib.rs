@@ -27,5 +27,10 @@ mod replay;
 mod scenario;
 
 pub use crate::error::ScenarioError;
+
+/// The README's code examples, compiled as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
 pub use crate::replay::{PairRow, Phase, Replay, Verdict};
 pub use crate::scenario::{Check, Expectation, ProbabilitySource, Scenario, Step};
