@@ -183,3 +183,118 @@ fn exit_statuses() {
     let msg = String::from_utf8_lossy(&out.stderr);
     assert!(msg.contains("ragged.txt") && msg.contains('2'), "{msg}");
 }
+
+#[test]
+fn run_replays_scenarios_with_exit_statuses() {
+    let paper = root().join("scenarios/paper.ron").display().to_string();
+    let json = std::env::temp_dir().join(format!("sculpt-xtask-{}-run.json", std::process::id()));
+    let ok = xtask(&["run", &paper, "--json", json.to_str().unwrap()]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let text = String::from_utf8(ok.stdout).unwrap();
+    assert!(
+        text.contains("paper") && text.contains("7/7 expectations hold"),
+        "{text}"
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc[0]["scenario"], "paper");
+    assert_eq!(doc[0]["phases"][0]["greedy_path"][1], "hall-n");
+
+    // A failing expectation: exit 1, naming it and what was seen.
+    let failing = std::fs::read_to_string(&paper).unwrap().replace(
+        r#"("a", GreedyPath(["start", "hall-n", "hall-e", "target"]))"#,
+        r#"("a", PassesThrough("hall-w"))"#,
+    );
+    let file = root()
+        .join("target")
+        .join(format!("xtask-failing-{}.ron", std::process::id()));
+    std::fs::write(
+        &file,
+        failing.replace("\"worlds/", "\"../scenarios/worlds/"),
+    )
+    .unwrap();
+    let out = xtask(&["run", file.to_str().unwrap()]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("FAIL [a] passes through hall-w: start → hall-n → hall-e → target"),
+        "{text}"
+    );
+
+    // Bad input: exit 2 with file:line:column.
+    std::fs::write(&file, "Scenario(name: \"x\",\n  world: Nowhere,\n)").unwrap();
+    let out = xtask(&["run", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&out.stderr);
+    assert!(msg.contains(&format!("{}:2:", file.display())), "{msg}");
+    let out = xtask(&["run", "no/such/scenario.ron"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("no/such/scenario.ron:1:1: cannot read the scenario")
+    );
+    let _ = std::fs::remove_file(&file);
+}
+
+#[test]
+fn reproduce_paper_writes_its_files() {
+    let out_dir = std::env::temp_dir().join(format!("sculpt-reproduce-{}", std::process::id()));
+    let out = xtask(&[
+        "reproduce-paper",
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--seeds",
+        "3",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "figure3.svg",
+        "figure4.svg",
+        "figure5.svg",
+        "figure6.svg",
+        "speedup.svg",
+        "report.md",
+        "report.json",
+    ] {
+        let path = out_dir.join(f);
+        assert!(
+            std::fs::metadata(&path)
+                .map(|m| m.len() > 100)
+                .unwrap_or(false),
+            "{} missing",
+            path.display()
+        );
+    }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("report.json")).unwrap())
+            .unwrap();
+    let labels: Vec<&str> = report["phases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["label"].as_str().unwrap())
+        .collect();
+    assert_eq!(labels, ["a", "b", "c", "naive"]);
+    assert_eq!(report["phases"][3]["loop_free"], false);
+    assert_eq!(report["phases"][2]["reached_target"], true);
+    assert_eq!(report["speedup"]["seeds"], 3);
+    let md = std::fs::read_to_string(out_dir.join("report.md")).unwrap();
+    assert!(
+        md.contains("| Without the bounds the same advice forms the loop of Figure 3 | yes |"),
+        "{md}"
+    );
+    let _ = std::fs::remove_dir_all(&out_dir);
+}
