@@ -157,97 +157,61 @@ impl Scenario {
         .map_err(fail)?;
         let mut advice_text = Vec::new();
         let mut phases = Vec::new();
-        let mut converged_at: Vec<bool> = Vec::new();
-        match &self.probabilities {
-            ProbabilitySource::Known => {
-                let p = self.known_probabilities()?;
-                for step in &self.timeline {
-                    match step {
-                        Step::Converge(label) => {
-                            let report = learner.run(&p).map_err(fail)?;
-                            phases.push(self.snapshot(
-                                label,
-                                &learner,
-                                &p,
-                                &advice_text,
-                                report.converged,
-                                0,
-                            ));
-                            converged_at.push(report.converged);
-                        }
-                        Step::Sweeps(n) => {
-                            for _ in 0..*n {
-                                learner.sweep(&p).map_err(fail)?;
-                            }
-                        }
-                        Step::Explore(..) => unreachable!("rejected at load"),
-                        Step::Advise(a) => {
-                            learner.advise(a, &p).map_err(fail)?;
-                            advice_text.push(self.describe(a));
-                        }
+        // Where P comes from: fixed, or the simulator's counts so far.
+        let known = match self.probabilities {
+            ProbabilitySource::Known => Some(self.known_probabilities()?),
+            ProbabilitySource::Learnt { .. } => None,
+        };
+        let (prior, schedule) = match &self.probabilities {
+            ProbabilitySource::Learnt { prior, explore } => (*prior, *explore),
+            ProbabilitySource::Known => ((1.0, 1.0), sculpt_learn::ExploreParams::DEFAULT),
+        };
+        let mut sim = Simulator::new(&self.world, self.execution.clone(), self.seed)
+            .map_err(|e| loc.near("probabilities:", e.to_string(), ""))?;
+        let mut counts = Counts::new(&self.graph, prior.0, prior.1).map_err(fail)?;
+        let current = |counts: &Counts| {
+            known
+                .clone()
+                .unwrap_or_else(|| counts.probabilities(&self.graph))
+        };
+        for step in &self.timeline {
+            match step {
+                Step::Converge(label) | Step::Explore(_, label) => {
+                    if let Step::Explore(episodes, _) = step {
+                        let params = sculpt_learn::ExploreParams {
+                            episodes: *episodes,
+                            ..schedule
+                        };
+                        explore(
+                            &mut learner,
+                            &mut sim,
+                            &mut counts,
+                            self.target,
+                            &params,
+                            None,
+                        )
+                        .map_err(fail)?;
+                    }
+                    let p = current(&counts);
+                    let report = learner.run(&p).map_err(fail)?;
+                    phases.push(self.snapshot(
+                        label,
+                        &learner,
+                        &p,
+                        &advice_text,
+                        report.converged,
+                        counts.executions(),
+                    ));
+                }
+                Step::Sweeps(n) => {
+                    let p = current(&counts);
+                    for _ in 0..*n {
+                        learner.sweep(&p).map_err(fail)?;
                     }
                 }
-            }
-            ProbabilitySource::Learnt {
-                prior,
-                explore: schedule,
-            } => {
-                let mut sim = Simulator::new(&self.world, self.execution.clone(), self.seed)
-                    .map_err(|e| loc.near("probabilities:", e.to_string(), ""))?;
-                let mut counts = Counts::new(&self.graph, prior.0, prior.1).map_err(fail)?;
-                for step in &self.timeline {
-                    match step {
-                        Step::Converge(label) => {
-                            let p = counts.probabilities(&self.graph);
-                            let report = learner.run(&p).map_err(fail)?;
-                            phases.push(self.snapshot(
-                                label,
-                                &learner,
-                                &p,
-                                &advice_text,
-                                report.converged,
-                                counts.executions(),
-                            ));
-                            converged_at.push(report.converged);
-                        }
-                        Step::Sweeps(n) => {
-                            let p = counts.probabilities(&self.graph);
-                            for _ in 0..*n {
-                                learner.sweep(&p).map_err(fail)?;
-                            }
-                        }
-                        Step::Explore(episodes, label) => {
-                            let params = sculpt_learn::ExploreParams {
-                                episodes: *episodes,
-                                ..*schedule
-                            };
-                            explore(
-                                &mut learner,
-                                &mut sim,
-                                &mut counts,
-                                self.target,
-                                &params,
-                                None,
-                            )
-                            .map_err(fail)?;
-                            let p = counts.probabilities(&self.graph);
-                            let report = learner.run(&p).map_err(fail)?;
-                            phases.push(self.snapshot(
-                                label,
-                                &learner,
-                                &p,
-                                &advice_text,
-                                report.converged,
-                                counts.executions(),
-                            ));
-                            converged_at.push(report.converged);
-                        }
-                        Step::Advise(a) => {
-                            let p = counts.probabilities(&self.graph);
-                            learner.advise(a, &p).map_err(fail)?;
-                            advice_text.push(self.describe(a));
-                        }
-                    }
+                Step::Advise(a) => {
+                    learner.advise(a, &current(&counts)).map_err(fail)?;
+                    advice_text.push(self.describe(a));
                 }
             }
         }
