@@ -22,6 +22,7 @@ use crate::{Failure, figures, flags};
 
 const PAPER: &str = include_str!("../../scenarios/paper.ron");
 const NAIVE: &str = include_str!("../../scenarios/naive-loop.ron");
+const ADVERSARIAL: &str = include_str!("../../scenarios/adversarial.ron");
 
 impl flags::ReproducePaper {
     pub(crate) fn run(self) -> Result<(), Failure> {
@@ -40,10 +41,23 @@ impl flags::ReproducePaper {
         let dir = project_root().join("scenarios");
         let paper = Scenario::parse(PAPER, &dir.join("paper.ron")).map_err(Failure::input)?;
         let naive = Scenario::parse(NAIVE, &dir.join("naive-loop.ron")).map_err(Failure::input)?;
+        let adversarial =
+            Scenario::parse(ADVERSARIAL, &dir.join("adversarial.ron")).map_err(Failure::input)?;
+        if paper.task.goals.len() != 1 || advised_pairs(&paper).len() < 2 {
+            return Err(Failure::input(anyhow::anyhow!(
+                "scenarios/paper.ron must have one target via-point and the two pair advices of Figure 4"
+            )));
+        }
         let bounded = paper.replay().map_err(Failure::input)?;
+        let incorrect = adversarial.replay().map_err(Failure::input)?;
         let unbounded = naive.replay().map_err(Failure::input)?;
         let speed = speedup(&paper, seeds).map_err(Failure::input)?;
-        let written = write_outputs(&out, &paper, &bounded, &naive, &unbounded, &speed, seeds)
+        let replays = Replays {
+            paper: (&paper, &bounded),
+            naive: (&naive, &unbounded),
+            adversarial: (&adversarial, &incorrect),
+        };
+        let written = write_outputs(&out, &replays, &speed, seeds)
             .map_err(|e| Failure::input(e.context(format!("writing to {}", out.display()))))?;
         println!(
             "reproduce-paper: {} files in {} ({:.1} s)",
@@ -88,8 +102,9 @@ struct Condition {
     /// Sweeps to settle on the final route, known P (deterministic).
     sweeps: usize,
     /// Controller executions until the greedy path settled on the
-    /// condition's final route, P learnt, per seed (`None`: never settled).
-    executions: Vec<Option<u64>>,
+    /// condition's final route, P learnt, per seed; `Err(total)` when it
+    /// never settled within the episodes (then at least `total`).
+    executions: Vec<Result<u64, u64>>,
 }
 
 struct Speedup {
@@ -183,7 +198,7 @@ fn speedup(s: &Scenario, seeds: usize) -> Result<Speedup, sculpt_scenario::Scena
                 Some(&route),
             )
             .map_err(fail)?;
-            executions.push(report.executions_to_reference);
+            executions.push(report.executions_to_reference.ok_or(report.executions));
             bar.inc(1);
         }
         conditions.push(Condition {
@@ -257,15 +272,22 @@ fn advised_pairs(s: &Scenario) -> Vec<(StateId, StateId)> {
         .collect()
 }
 
+/// The scenario replays the report is made of: the paper's (bounded), its
+/// naive twin (bounds off) and the adversarial one (incorrect advice).
+struct Replays<'a> {
+    paper: (&'a Scenario, &'a Replay),
+    naive: (&'a Scenario, &'a Replay),
+    adversarial: (&'a Scenario, &'a Replay),
+}
+
 fn write_outputs(
     out: &Path,
-    s: &Scenario,
-    bounded: &Replay,
-    naive_s: &Scenario,
-    naive: &Replay,
+    replays: &Replays<'_>,
     speed: &Speedup,
     seeds: usize,
 ) -> anyhow::Result<Vec<PathBuf>> {
+    let ((s, bounded), (naive_s, naive), (adv, adv_replay)) =
+        (replays.paper, replays.naive, replays.adversarial);
     let mut written = Vec::new();
     let mut write = |name: &str, text: String| -> anyhow::Result<()> {
         let path = out.join(name);
@@ -403,12 +425,23 @@ fn write_outputs(
     }
 
     // Speed-up.
+    // Runs that never settled count with all their executions: a lower
+    // bound (censored), so a condition that fails to settle cannot look fast.
     let exec_stats: Vec<(Stat, usize)> = speed
         .conditions
         .iter()
         .map(|c| {
-            let settled: Vec<f64> = c.executions.iter().flatten().map(|&x| x as f64).collect();
-            (stat(&settled), c.executions.len() - settled.len())
+            let all: Vec<f64> = c
+                .executions
+                .iter()
+                .map(|r| match r {
+                    Ok(x) | Err(x) => *x as f64,
+                })
+                .collect();
+            (
+                stat(&all),
+                c.executions.iter().filter(|r| r.is_err()).count(),
+            )
         })
         .collect();
     let sweep_bars: Vec<Bar<'_>> = speed
@@ -498,40 +531,48 @@ fn write_outputs(
     ));
     let (pe, ae, te) = (&exec_stats[0], &exec_stats[1], &exec_stats[2]);
     claims.push((
-        "Advice speeds up learning".into(),
-        ae.0.mean < pe.0.mean || agree.sweeps < plain.sweeps,
+        "Advice speeds up learning: sweeps (P known)".into(),
+        agree.sweeps < plain.sweeps,
         format!(
-            "sweeps to the final route: {} without advice, {} with advice along path (a); controller executions (P learnt, {} seeds, {} episodes each): {:.1} ± {:.1} without, {:.1} ± {:.1} with (never settled: {} and {})",
-            plain.sweeps, agree.sweeps, seeds, speed.episodes, pe.0.mean, pe.0.sd, ae.0.mean, ae.0.sd, pe.1, ae.1
+            "sweeps until the greedy path settles on the final route: {} without advice, {} with advice along path (a)",
+            plain.sweeps, agree.sweeps
+        ),
+    ));
+    claims.push((
+        "Advice speeds up learning: controller executions (P learnt)".into(),
+        ae.0.mean < pe.0.mean && ae.1 <= pe.1,
+        format!(
+            "{} seeds, {} episodes each: {:.1} ± {:.1} executions without advice, {:.1} ± {:.1} with advice along path (a) (runs that never settled, counted with all their executions: {} and {})",
+            seeds, speed.episodes, pe.0.mean, pe.0.sd, ae.0.mean, ae.0.sd, pe.1, ae.1
         ),
     ));
     claims.push((
         "Advice meant only to tune the path may cost time".into(),
         tune.sweeps > plain.sweeps || te.0.mean > pe.0.mean,
         format!(
-            "advice 1: {} sweeps to its route (b) against {} to (a) without advice; executions {:.1} ± {:.1} against {:.1} ± {:.1} (never settled: {})",
-            tune.sweeps, plain.sweeps, te.0.mean, te.0.sd, pe.0.mean, pe.0.sd, te.1
+            "advice 1: {} sweeps to its route (b) against {} to (a) without advice; executions {:.1} ± {:.1} against {:.1} ± {:.1} (never settled: {} and {})",
+            tune.sweeps, plain.sweeps, te.0.mean, te.0.sd, pe.0.mean, pe.0.sd, te.1, pe.1
         ),
     ));
-    let adversarial = Scenario::load(project_root().join("scenarios/adversarial.ron"))
-        .and_then(|adv| adv.replay().map(|r| (adv, r)));
-    if let Ok((adv, r)) = adversarial {
-        let before = phase(&r, "a");
-        let after = phase(&r, "advised");
-        let max_rv = after
+    {
+        let before = phase(adv_replay, "a");
+        let after = phase(adv_replay, "advised");
+        let advised: Vec<(StateId, StateId)> = advised_pairs(adv);
+        let worst = after
             .pairs
             .iter()
-            .map(|p| p.user_reward.abs())
+            .filter(|p| advised.contains(&(p.from, p.to)))
+            .map(|p| p.user_reward / p.q.abs().max(1e-12))
             .fold(0.0, f64::max);
         claims.push((
-            "Incorrect advice cannot change the task (the target is still reached) and its effect fades".into(),
+            "Incorrect advice cannot change the task: the target is still reached and the advice is ignored".into(),
             after.reached_target() && after.loop_free() && after.greedy_path == before.greedy_path,
             format!(
-                "advice into the dead end and backwards (adversarial.ron): path {} before, {} after; largest |r_v| {:.3} (R = {})",
-                names(&adv, &before.greedy_path),
-                names(&adv, &after.greedy_path),
-                max_rv,
-                adv.task.final_reward
+                "advice into the dead end and backwards (adversarial.ron): path {} before, {} after; the advised pairs' user rewards settle at no more than {:.1}% of their Q (the bound allows < {:.0}%): they do not fade to 0, they stay too small to matter",
+                names(adv, &before.greedy_path),
+                names(adv, &after.greedy_path),
+                100.0 * worst,
+                100.0 * (1.0 - adv.params.gamma),
             ),
         ));
     }

@@ -169,8 +169,9 @@ impl RewardModel {
     }
 }
 
-/// The paper's transforms, with the positive side `ω* · min(U, k / scale_u)`
-/// … written out: `scale_bound · ω* · U` capped by `k · ω*`.
+/// The paper's transforms: for a positive bias `ω* · U` (with `U` the upper
+/// bound, 0 when `U ≤ 0`), capped by `k · ω*` unless `bound_only`; for a
+/// negative bias `max(ω_*, −max_{b≠a} Q − r_τ)`.
 fn paper(ctx: &PairContext, bound_only: f64, k: f64) -> f64 {
     let x = ctx.bias as f64;
     match ctx.bias {

@@ -33,7 +33,8 @@ pub struct RunReport {
 /// Figures 5 and 6 plot).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HistoryRow {
-    /// Sweep number (0 = the moment the pair was tracked or advised).
+    /// The learner's sweep count when the row was recorded (rows are
+    /// recorded when a pair is first tracked, and after every sweep).
     pub sweep: usize,
     /// The pair.
     pub pair: PairId,
@@ -90,9 +91,10 @@ impl GreedyPath {
 /// synchronous sweeps run in parallel over states but each value depends only
 /// on the previous sweep.
 ///
-/// Numerics: the fixed point is reached geometrically (rate at most γ per
-/// sweep); "converged" means the largest change in a sweep is below
-/// `tolerance`, so values are within about `tolerance / (1 − γ)` of the
+/// Numerics: the fixed point is reached geometrically, `Q` at a rate of at
+/// most γ per sweep and the smoothed user rewards at about `1 − α_v`;
+/// "converged" means the largest changes in a sweep are below `tolerance`,
+/// so values are within about `tolerance / (1 − max(γ, 1 − α_v))` of the
 /// fixed point.
 ///
 /// Memory: 8 bytes of `Q` per pair and 26 per state, plus the graph and
@@ -312,6 +314,10 @@ impl<'g> TaskLearner<'g> {
         for &g in goals {
             self.graph.check(g)?;
         }
+        let mut goals = goals.to_vec();
+        goals.sort_unstable();
+        goals.dedup();
+        let goals = &goals[..];
         for &g in &self.task.goals {
             self.goal[g.get()] = false;
             self.into_reward[g.get()] -= self.task.final_reward;

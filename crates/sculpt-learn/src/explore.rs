@@ -164,7 +164,9 @@ pub struct ExploreReport {
     /// The greedy path from the start after each episode.
     pub paths: Vec<Vec<StateId>>,
     /// Executions until the greedy path from the start equalled `reference`
-    /// and stayed so for every later episode; `None` if it never settled.
+    /// and stayed so for every later episode, counted at the end of the
+    /// first episode from which it did; `None` if it never settled (or no
+    /// episode ran).
     pub executions_to_reference: Option<u64>,
     /// The goals the feature target resolved to, if any.
     pub resolved_goals: Vec<StateId>,
@@ -257,7 +259,8 @@ pub fn explore(
     let executions_to_reference = reference.and_then(|r| {
         let last_wrong = paths.iter().rposition(|path| path.as_slice() != r);
         match last_wrong {
-            None => Some(0),
+            // Right after the first episode already (and ever since).
+            None => executions_after.first().copied(),
             Some(i) if i + 1 < paths.len() => Some(executions_after[i + 1]),
             Some(_) => None,
         }

@@ -40,8 +40,15 @@ impl Task {
     /// applicable, rewards are finite.
     pub fn validate(&self, graph: &Graph) -> Result<(), LearnError> {
         graph.check(self.start)?;
-        for &g in &self.goals {
+        for (i, &g) in self.goals.iter().enumerate() {
             graph.check(g)?;
+            if self.goals[..i].contains(&g) {
+                return Err(LearnError::InvalidParameter {
+                    name: "goals",
+                    value: g.0 as f64,
+                    expected: "each goal state listed once",
+                });
+            }
         }
         finite("final_reward", self.final_reward)?;
         for &(s, r) in &self.avoid {
@@ -181,6 +188,12 @@ impl Probabilities {
 
     /// Sets one pair's probability (e.g. a new estimate).
     pub fn set(&mut self, pair: usize, value: f64) -> Result<(), LearnError> {
+        if pair >= self.p.len() {
+            return Err(LearnError::ProbabilityCount {
+                pairs: self.p.len(),
+                got: pair + 1,
+            });
+        }
         if !(0.0..=1.0).contains(&value) {
             return Err(LearnError::Probability { pair, value });
         }

@@ -270,6 +270,20 @@ fn bad_input_is_refused() {
         assert!(matches!(err, LearnError::InvalidParameter { .. }), "{err}");
     }
     assert!(Probabilities::new(&graph, vec![0.5; 3]).is_err());
+    let mut certain = Probabilities::certain(&graph);
+    assert!(
+        certain.set(graph.pair_count(), 0.5).is_err(),
+        "a pair out of range is an error, not a panic"
+    );
+    let twice = Task {
+        goals: vec![start, start],
+        ..Task::reach(start, start)
+    };
+    let err = TaskLearner::new(&graph, twice, LearnParams::PAPER, RewardModel::Paper).unwrap_err();
+    assert!(
+        err.to_string().contains("each goal state listed once"),
+        "{err}"
+    );
     let mut p = vec![1.0; graph.pair_count()];
     p[7] = 1.5;
     assert_eq!(

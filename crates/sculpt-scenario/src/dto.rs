@@ -196,6 +196,7 @@ impl Default for LearningDto {
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub(crate) enum RewardsDto {
     #[default]
     Paper,

@@ -77,6 +77,24 @@ impl Locator<'_> {
         self.at(line, column, message, hint)
     }
 
+    /// An error at the `n`-th (0-based) occurrence of `needle`, or at the
+    /// first, or at 1:1.
+    pub fn nth(
+        &self,
+        needle: &str,
+        n: usize,
+        message: impl Into<String>,
+        hint: impl Into<String>,
+    ) -> ScenarioError {
+        match self.text.match_indices(needle).nth(n) {
+            Some((offset, _)) => {
+                let (line, column) = line_column(self.text, offset);
+                self.at(line, column, message, hint)
+            }
+            None => self.near(needle, message, hint),
+        }
+    }
+
     /// An error at a quoted name `"name"`.
     pub fn name(
         &self,

@@ -210,7 +210,14 @@ impl Scenario {
                     }
                 }
                 Step::Advise(a) => {
-                    learner.advise(a, &current(&counts)).map_err(fail)?;
+                    learner.advise(a, &current(&counts)).map_err(|e| {
+                        loc.nth(
+                            "Advise(",
+                            advice_text.len(),
+                            e.to_string(),
+                            "advise a state the agent can reach",
+                        )
+                    })?;
                     advice_text.push(self.describe(a));
                 }
             }

@@ -182,6 +182,11 @@ fn points(list: &[PointDto]) -> Vec<PointSpec> {
         .collect()
 }
 
+/// The largest map side a scenario may ask for: one harmonic factorization
+/// per map, so maps far larger than the paper's 50×50 are slow and memory
+/// hungry.
+const MAX_MAP_SIDE: usize = 1000;
+
 fn topo_error(loc: &Locator<'_>, e: TopoError) -> ScenarioError {
     let hint = "fix the via-point, feature or map it names";
     match &e {
@@ -195,6 +200,10 @@ fn topo_error(loc: &Locator<'_>, e: TopoError) -> ScenarioError {
             e.to_string(),
             "pick an action applicable at that state",
         ),
+        TopoError::SharedCell { second, .. } => loc.name(second, e.to_string(), "move one of them"),
+        TopoError::InvalidParameter { name, .. } => {
+            loc.near(&format!("{name}:"), e.to_string(), "")
+        }
         _ => loc.at(1, 1, e.to_string(), hint),
     }
 }
@@ -257,22 +266,43 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
                 .first()
                 .ok_or_else(|| loc.near("maps:", "no map files", "list the maps row-major"))?;
             let (rows, cols) = (first.rows(), first.cols());
-            let tiling =
-                Tiling::new(layout.0 * rows, layout.1 * cols, rows, cols).map_err(|e| {
-                    loc.near(
-                        "layout:",
-                        e.to_string(),
-                        "layout is (maps down, maps across)",
-                    )
-                })?;
+            let too_big = || {
+                loc.near(
+                    "layout:",
+                    "the layout is too large",
+                    "layout is (maps down, maps across)",
+                )
+            };
+            let total_rows = layout.0.checked_mul(rows).ok_or_else(too_big)?;
+            let total_cols = layout.1.checked_mul(cols).ok_or_else(too_big)?;
+            let tiling = Tiling::new(total_rows, total_cols, rows, cols).map_err(|e| {
+                loc.near(
+                    "layout:",
+                    e.to_string(),
+                    "layout is (maps down, maps across)",
+                )
+            })?;
             let mut list = load_points(pfile)?;
             list.via_points.extend(points(via_points));
             list.features.extend(points(features));
             let config = WorldConfig {
                 sensing_radius: *sensing_radius,
             };
-            World::new(&tiling, &grids, &list.via_points, &list.features, &config)
-                .map_err(|e| topo_error(loc, e))?
+            World::new(&tiling, &grids, &list.via_points, &list.features, &config).map_err(|e| {
+                match e {
+                    TopoError::MapSize { map, .. } => loc.name(
+                        &maps[map],
+                        e.to_string(),
+                        "all maps of a world have one size",
+                    ),
+                    TopoError::MapCount { .. } => loc.near(
+                        "layout:",
+                        e.to_string(),
+                        "list one map per layout position, row-major",
+                    ),
+                    e => topo_error(loc, e),
+                }
+            })?
         }
         WorldDto::Split {
             map,
@@ -285,6 +315,15 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
             unknown_as_free,
         } => {
             finite(loc, "sensing_radius", *sensing_radius)?;
+            if !(1..=MAX_MAP_SIDE).contains(&map_size.0)
+                || !(1..=MAX_MAP_SIDE).contains(&map_size.1)
+            {
+                return Err(loc.near(
+                    "map_size:",
+                    format!("map_size {map_size:?}: each side must be 1 to {MAX_MAP_SIDE} cells"),
+                    "the paper's maps are (50, 50)",
+                ));
+            }
             let options = LoadOptions {
                 unknown_as: if *unknown_as_free {
                     UnknownAs::Free
@@ -432,7 +471,8 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
                 episodes: 0,
                 max_steps: *max_steps,
                 sweeps_per_step: (*sweeps_per_step).max(1),
-                seed: l.seed,
+                // Its own stream: the simulator uses `seed` itself.
+                seed: l.seed ^ 0x9E37_79B9_7F4A_7C15,
             };
             (
                 execution_of(model),
@@ -471,6 +511,7 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
 
     // Timeline.
     let mut timeline = Vec::new();
+    let mut advice_index = 0;
     for step in &dto.timeline {
         timeline.push(match step {
             StepDto::Converge(label) => Step::Converge(label.clone()),
@@ -489,8 +530,9 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
                 RecommendDto::Pair(a, b) => {
                     let (sa, sb) = (state(a)?, state(b)?);
                     if graph.pair(sa, sb).is_none() {
-                        return Err(loc.name(
-                            b,
+                        return Err(loc.nth(
+                            "Advise(",
+                            advice_index,
                             format!("action a^{b} is not applicable at via-point {a}"),
                             format!(
                                 "applicable at {a}: {}",
@@ -513,6 +555,9 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
                 },
             }),
         });
+        if matches!(step, StepDto::Advise(_)) {
+            advice_index += 1;
+        }
     }
     if timeline.is_empty() {
         timeline.push(Step::Converge("final".into()));
@@ -526,6 +571,25 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
             _ => None,
         })
         .collect();
+    for (i, l) in labels.iter().enumerate() {
+        if labels[..i].contains(l) {
+            return Err(loc.name(
+                l,
+                format!("phase label {l:?} is used twice"),
+                "give each Converge/Explore step its own label",
+            ));
+        }
+    }
+    if matches!(target, Target::Feature(_))
+        && !timeline.iter().any(|s| matches!(s, Step::Explore(..)))
+    {
+        return Err(loc.near(
+            "Feature(",
+            "a feature target is found by exploration, but the timeline has no Explore step",
+            "add Explore(EPISODES, \"label\")",
+        ));
+    }
+    let no_target = matches!(dto.task.target, TargetDto::Nothing);
     let mut expect = Vec::new();
     for (phase, check) in &dto.expect {
         if !labels.contains(&phase.as_str()) {
@@ -543,11 +607,31 @@ fn build(dto: ScenarioDto, loc: &Locator<'_>) -> Result<Scenario, ScenarioError>
             CheckDto::Avoids(n) => Check::Avoids(state(n)?),
             CheckDto::LoopFree => Check::LoopFree,
             CheckDto::Loops => Check::Loops,
+            CheckDto::ReachesTarget if no_target => {
+                return Err(loc.near(
+                    "ReachesTarget",
+                    "ReachesTarget, but the task has no target",
+                    "use Loops or GreedyPath for a patrol task",
+                ));
+            }
             CheckDto::ReachesTarget => Check::ReachesTarget,
             CheckDto::WithinBounds => Check::WithinBounds,
             CheckDto::Converged => Check::Converged,
             CheckDto::SpeedupAtLeast(x) => {
-                finite(loc, "SpeedupAtLeast", *x)?;
+                if !x.is_finite() {
+                    return Err(loc.near(
+                        "SpeedupAtLeast(",
+                        format!("SpeedupAtLeast({x}): expected a finite number"),
+                        "",
+                    ));
+                }
+                if probabilities != ProbabilitySource::Known {
+                    return Err(loc.near(
+                        "SpeedupAtLeast(",
+                        "SpeedupAtLeast measures sweeps with P known",
+                        "use probabilities: Known(...)",
+                    ));
+                }
                 Check::SpeedupAtLeast(*x)
             }
         };

@@ -122,6 +122,38 @@ fn errors_are_located_and_explained() {
             GOOD.replace("(\"b\", ReachesTarget)", "(\"z\", ReachesTarget)"),
             "no phase \"z\" in the timeline",
         ),
+        (
+            "twice.ron",
+            GOOD.replace("Converge(\"b\")", "Converge(\"a\")")
+                .replace("(\"b\", Reaches", "(\"a\", Reaches"),
+            "phase label \"a\" is used twice",
+        ),
+        (
+            "nothing.ron",
+            GOOD.replace("ViaPoint(\"target\")", "Nothing"),
+            "ReachesTarget, but the task has no target",
+        ),
+        (
+            "layout.ron",
+            GOOD.replace("layout: (2, 2)", "layout: (18446744073709551615, 2)"),
+            "layout.ron:4:9: the layout is too large",
+        ),
+        (
+            "shared.ron",
+            GOOD.replace(
+                "points: Some(",
+                "via_points: [(\"twin\", 8, 10)], points: Some(",
+            ),
+            "via-points \"start\" and \"twin\" are both at (8, 10)",
+        ),
+        (
+            "advise-at.ron",
+            GOOD.replace(
+                "Advise(Pair(\"start\", \"hall-w\"))",
+                "Advise(Pair(\"start\", \"target\"))",
+            ),
+            "advise-at.ron:10:31: action a^target",
+        ),
     ];
     for (name, text, expected) in cases {
         let msg = load(name, text.as_bytes());

@@ -94,6 +94,18 @@ pub enum TopoError {
         /// Its cell (global).
         cell: Cell,
     },
+    /// Two via-points on one cell (they would be one state twice).
+    #[error(
+        "via-points {first:?} and {second:?} are both at {cell}: give each via-point its own cell"
+    )]
+    SharedCell {
+        /// One name.
+        first: String,
+        /// The other.
+        second: String,
+        /// The cell.
+        cell: Cell,
+    },
     /// No item of that name.
     #[error("unknown {kind} {name:?}{hint}")]
     UnknownName {

@@ -3,6 +3,8 @@
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+use sculpt_harmonic::HarmonicError;
+
 use crate::{ActionId, Edge, FeatureId, TopoError, ViaPointId, World};
 
 /// How a controller execution can fail.
@@ -217,7 +219,15 @@ impl<'w> Simulator<'w> {
         };
         let mut moves = Vec::with_capacity(8);
         for step in 0..=budget {
-            let next = field.ascent_step(here).map_err(controller_error)?;
+            // A slip can land where the field is numerically flat; the
+            // controller then fails like any other run that does not arrive.
+            let next = match field.ascent_step(here) {
+                Ok(next) => next,
+                Err(HarmonicError::Underflow { .. } | HarmonicError::Stalled { .. }) => {
+                    return Ok((false, step));
+                }
+                Err(e) => return Err(controller_error(e)),
+            };
             let Some(next) = next else {
                 return Ok((true, step));
             };

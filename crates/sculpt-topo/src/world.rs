@@ -681,6 +681,18 @@ fn validate_points(grid: &Grid, kind: ItemKind, points: &[PointSpec]) -> Result<
             name: w[0].to_string(),
         });
     }
+    if kind == ItemKind::ViaPoint {
+        let mut cells: Vec<(Cell, &str)> =
+            points.iter().map(|p| (p.cell, p.name.as_str())).collect();
+        cells.sort_unstable();
+        if let Some(w) = cells.windows(2).find(|w| w[0].0 == w[1].0) {
+            return Err(TopoError::SharedCell {
+                first: w[0].1.to_string(),
+                second: w[1].1.to_string(),
+                cell: w[0].0,
+            });
+        }
+    }
     Ok(())
 }
 
