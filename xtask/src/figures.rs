@@ -367,6 +367,10 @@ fn draw_target(
 /// A thick arrow from `a` towards `b` on a white halo, at least
 /// `MIN_ARROW_PX` long so that an action to a neighbouring cell still reads as
 /// an arrow; a ring when `a` and `b` coincide.
+/// How far apart (each from the centre line) a mark and its reverse are
+/// drawn, in pixels.
+const TWIN_OFFSET_PX: f64 = 7.0;
+
 fn draw_arrow(
     root: &DrawingArea<SVGBackend<'_>, Shift>,
     a: (f64, f64),
@@ -688,7 +692,22 @@ pub fn world_svg(fig: &WorldFigure<'_>) -> anyhow::Result<String> {
         // Overlays in canvas pixels.
         let to_f = |p: (i32, i32)| (f64::from(p.0), f64::from(p.1));
         for mark in fig.marks {
-            let (a, b) = (to_f(px(mark.from)), to_f(px(mark.to)));
+            let (mut a, mut b) = (to_f(px(mark.from)), to_f(px(mark.to)));
+            // Two marks on one segment in opposite directions (a pair and its
+            // reverse): move each to its own left so both stay visible.
+            let reversed = fig
+                .marks
+                .iter()
+                .any(|m| m.from == mark.to && m.to == mark.from);
+            let len = (b.0 - a.0).hypot(b.1 - a.1);
+            if reversed && len >= 1.0 {
+                let (nx, ny) = (
+                    (b.1 - a.1) / len * TWIN_OFFSET_PX,
+                    -(b.0 - a.0) / len * TWIN_OFFSET_PX,
+                );
+                a = (a.0 + nx, a.1 + ny);
+                b = (b.0 + nx, b.1 + ny);
+            }
             draw_arrow(&root, a, b)?;
         }
         for (name, cell) in fig.via_points {
