@@ -72,6 +72,34 @@ impl flags::ReproducePaper {
     }
 }
 
+/// Where and from what a report was made: the commit (and whether the tree
+/// had changes), the time, the machine, and the run's settings.
+fn provenance(seeds: usize) -> serde_json::Value {
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .current_dir(project_root())
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let seconds = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    json!({
+        "commit": git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into()),
+        "dirty": git(&["status", "--porcelain"]).map(|s| !s.is_empty()),
+        "unix_time": seconds,
+        "host": std::env::var("HOSTNAME").ok(),
+        "cores": std::thread::available_parallelism().map_or(0, |n| n.get()),
+        "os": std::env::consts::OS,
+        "arch": std::env::consts::ARCH,
+        "seeds": seeds,
+        "faer_parallelism": "Par::Seq",
+    })
+}
+
 /// Mean and standard deviation.
 #[derive(Clone, Copy, Debug)]
 struct Stat {
@@ -593,6 +621,20 @@ fn write_outputs(
         s.task.final_reward,
         seeds
     );
+    let prov = provenance(seeds);
+    let _ = writeln!(
+        md,
+        "Commit `{}`{}, {} {} with {} cores; faer `Par::Seq`. The same commit and seeds give the same numbers on the same platform.\n",
+        prov["commit"].as_str().unwrap_or("unknown"),
+        if prov["dirty"] == true {
+            " (with uncommitted changes)"
+        } else {
+            ""
+        },
+        std::env::consts::OS,
+        std::env::consts::ARCH,
+        prov["cores"]
+    );
     let _ = writeln!(
         md,
         "## Claims\n\n| claim | holds | measured |\n|---|---|---|"
@@ -670,6 +712,7 @@ fn write_outputs(
             "never_settled": never,
         })).collect::<Vec<_>>(),
     });
+    doc["provenance"] = provenance(seeds);
     doc["claims"] = json!(
         claims
             .iter()
