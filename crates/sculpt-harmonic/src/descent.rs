@@ -67,7 +67,7 @@ impl Field {
     /// neighbour is strictly higher (a numerically flat field). The
     /// controller never wanders: it stops and says why.
     pub fn descend(&self, start: Cell) -> Result<GridPath, HarmonicError> {
-        check_start(&self.grid, &self.components, self.goals.cells(), start)?;
+        check_start(&self.grid, self.components(), self.goals.cells(), start)?;
         if self.psi(start) == 0.0 {
             return Err(HarmonicError::Underflow { cell: start });
         }
@@ -82,7 +82,7 @@ impl Field {
     /// # Errors
     /// As [`Field::descend`].
     pub fn ascent_step(&self, cell: Cell) -> Result<Option<Cell>, HarmonicError> {
-        check_start(&self.grid, &self.components, self.goals.cells(), cell)?;
+        check_start(&self.grid, self.components(), self.goals.cells(), cell)?;
         if self.goals.cells().binary_search(&cell).is_ok() {
             return Ok(None);
         }

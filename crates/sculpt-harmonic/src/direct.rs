@@ -34,7 +34,7 @@
 //! underflow near 1e-308. Tests check a normwise relative residual below
 //! 1e-12 (typically 1e-16) and a componentwise one below 1e-12.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltParams;
@@ -202,7 +202,7 @@ impl GridSymbolic {
 #[derive(Debug)]
 pub struct DirectSolver {
     grid: Arc<Grid>,
-    components: Arc<Components>,
+    components: Arc<OnceLock<Components>>,
     symbolic: Arc<GridSymbolic>,
     l_values: Vec<f64>,
     par: Par,
@@ -266,16 +266,11 @@ impl DirectSolver {
             )?;
             Ok(l_values)
         };
-        // On large maps, label the components on another core meanwhile
-        // (tens of milliseconds at 1000×1000); small maps stay on one core.
-        let (l_values, components) = if n >= 100_000 {
-            rayon::join(factorize, || grid.components())
-        } else {
-            (factorize(), grid.components())
-        };
+        let l_values = factorize();
         Ok(DirectSolver {
             grid: Arc::new(grid.clone()),
-            components: Arc::new(components),
+            // Labelled when a controller first asks for reachability.
+            components: Arc::new(OnceLock::new()),
             symbolic,
             l_values: l_values?,
             par,
@@ -313,7 +308,7 @@ impl DirectSolver {
 
     /// The connected components of the map's free cells.
     pub fn components(&self) -> &Components {
-        &self.components
+        self.components.get_or_init(|| self.grid.components())
     }
 
     /// The Green's functions `G_g = A⁻¹ e_g` of `goals`, one column each.

@@ -1,6 +1,6 @@
 //! A harmonic field over one map, and the goal sets it is solved for.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use sculpt_grid::{Cell, Components, Grid};
 
@@ -56,7 +56,9 @@ impl GoalSet {
 #[derive(Clone, Debug)]
 pub struct Field {
     pub(crate) grid: Arc<Grid>,
-    pub(crate) components: Arc<Components>,
+    /// Labelled on first use (reachability), shared by every field of a
+    /// solver.
+    pub(crate) components: Arc<OnceLock<Components>>,
     pub(crate) goals: GoalSet,
     /// ψ per cell, row-major; 0 on obstacles.
     pub(crate) psi: Vec<f64>,
@@ -66,6 +68,12 @@ impl Field {
     /// The map the field was solved on.
     pub fn grid(&self) -> &Grid {
         &self.grid
+    }
+
+    /// The connected components of the map's free cells (computed once,
+    /// on first use, for all fields of one solver).
+    pub fn components(&self) -> &Components {
+        self.components.get_or_init(|| self.grid.components())
     }
 
     /// The goal set.
@@ -99,7 +107,7 @@ impl Field {
         self.goals
             .cells
             .iter()
-            .any(|&g| self.components.connected(cell, g))
+            .any(|&g| self.components().connected(cell, g))
     }
 
     /// The residuals of the discrete Laplace equation, summarised.

@@ -11,7 +11,7 @@
 //! solver to steer, and SOR to update a field after a small map change from a
 //! warm start (a door that opens or closes).
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use sculpt_grid::{Cell, Components, Grid};
 
@@ -98,7 +98,7 @@ pub struct SorReport {
 #[derive(Clone, Debug)]
 pub struct SorSolver {
     grid: Arc<Grid>,
-    components: Arc<Components>,
+    components: Arc<OnceLock<Components>>,
     params: SorParams,
 }
 
@@ -108,7 +108,7 @@ impl SorSolver {
         params.validate()?;
         Ok(SorSolver {
             grid: Arc::new(grid.clone()),
-            components: Arc::new(grid.components()),
+            components: Arc::new(OnceLock::new()),
             params,
         })
     }
