@@ -266,14 +266,6 @@ fn geometric(s: &Scenario, phase: &Phase) -> Vec<Cell> {
     cells
 }
 
-fn names(s: &Scenario, states: &[StateId]) -> String {
-    states
-        .iter()
-        .map(|&v| s.state_name(v))
-        .collect::<Vec<_>>()
-        .join(" → ")
-}
-
 /// How a greedy path ended, in words.
 fn ending(s: &Scenario, p: &Phase) -> String {
     match p.end {
@@ -516,7 +508,7 @@ fn write_outputs(
         a.reached_target() && a.greedy_path.len() == fewest,
         format!(
             "path (a) = {} ({} controller executions; the fewest possible is {})",
-            names(s, &a.greedy_path),
+            s.names(&a.greedy_path),
             a.greedy_path.len() - 1,
             fewest - 1
         ),
@@ -525,19 +517,19 @@ fn write_outputs(
     claims.push((
         "Advice 1 (s, a′) makes the agent take path (b) through it".into(),
         b.greedy_path.windows(2).any(|w| w == [s1, t1]) && b.reached_target(),
-        format!("path (b) = {}", names(s, &b.greedy_path)),
+        format!("path (b) = {}", s.names(&b.greedy_path)),
     ));
     claims.push((
         "Advice 2 (t, a^s) would close a loop, but with the bounds the agent takes a loop-free path (c) and still reaches the target".into(),
         c.loop_free() && c.reached_target(),
-        format!("path (c) = {} ({})", names(s, &c.greedy_path), ending(s, c)),
+        format!("path (c) = {} ({})", s.names(&c.greedy_path), ending(s, c)),
     ));
     claims.push((
         "Without the bounds the same advice forms the loop of Figure 3".into(),
         !loop_phase.loop_free(),
         format!(
             "greedy path = {} ({})",
-            names(naive_s, &loop_phase.greedy_path),
+            naive_s.names(&loop_phase.greedy_path),
             ending(naive_s, loop_phase)
         ),
     ));
@@ -597,8 +589,8 @@ fn write_outputs(
             after.reached_target() && after.loop_free() && after.greedy_path == before.greedy_path,
             format!(
                 "advice into the dead end and backwards (adversarial.ron): path {} before, {} after; the advised pairs' user rewards settle at no more than {:.1}% of their Q (the bound allows < {:.0}%): they do not fade to 0, they stay too small to matter",
-                names(adv, &before.greedy_path),
-                names(adv, &after.greedy_path),
+                adv.names(&before.greedy_path),
+                adv.names(&after.greedy_path),
                 100.0 * worst,
                 100.0 * (1.0 - adv.params.gamma),
             ),
@@ -663,7 +655,7 @@ fn write_outputs(
                 p.advice.join("; ")
             },
             p.sweeps,
-            names(sc, &p.greedy_path),
+            sc.names(&p.greedy_path),
             p.loop_free(),
             p.reached_target()
         );
@@ -712,7 +704,7 @@ fn write_outputs(
             "never_settled": never,
         })).collect::<Vec<_>>(),
     });
-    doc["provenance"] = provenance(seeds);
+    doc["provenance"] = prov;
     doc["claims"] = json!(
         claims
             .iter()

@@ -518,9 +518,9 @@ impl<'g> TaskLearner<'g> {
                                 continue;
                             }
                             let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
-                            let (best, d) = dense_row_gathered(
+                            let (best, d) = dense_row(
                                 &mut qa[a - base..b - base],
-                                &gathered[a - base..b - base],
+                                gathered[a - base..b - base].iter().copied(),
                                 &p[a..b],
                                 gamma,
                             );
@@ -551,8 +551,13 @@ impl<'g> TaskLearner<'g> {
                         self.special_row(s, p)
                     } else {
                         let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
-                        let (best, dq) =
-                            dense_row(&mut self.q[a..b], &targets[a..b], &p[a..b], gamma, &self.w);
+                        let w = &self.w;
+                        let (best, dq) = dense_row(
+                            &mut self.q[a..b],
+                            targets[a..b].iter().map(|&t| w[t as usize]),
+                            &p[a..b],
+                            gamma,
+                        );
                         (best, dq, 0.0)
                     };
                     self.w[s] = self.into_reward[s] + gamma * best;
@@ -738,29 +743,15 @@ impl<'g> TaskLearner<'g> {
     }
 }
 
-/// [`dense_row`] with the successors' `w` already gathered.
+/// The plain update of a row without advice or intermediate rewards, given
+/// the successors' `w(t) = r_into(t) + γ V(t)` in row order; returns the
+/// row's best new `Q` (0 for an empty row) and its largest change.
 #[inline]
-fn dense_row_gathered(q: &mut [f64], wt: &[f64], p: &[f64], gamma: f64) -> (f64, f64) {
+fn dense_row(q: &mut [f64], w: impl Iterator<Item = f64>, p: &[f64], gamma: f64) -> (f64, f64) {
     let mut best = f64::NEG_INFINITY;
     let mut dq = 0.0f64;
-    for ((qk, &w), &pk) in q.iter_mut().zip(wt).zip(p) {
+    for ((qk, w), &pk) in q.iter_mut().zip(w).zip(p) {
         let new = pk * w + (1.0 - pk) * gamma * *qk;
-        dq = dq.max((new - *qk).abs());
-        *qk = new;
-        best = best.max(new);
-    }
-    (if q.is_empty() { 0.0 } else { best }, dq)
-}
-
-/// The plain update of a row without advice or intermediate rewards; returns
-/// the row's best new `Q` (0 for an empty row) and its largest change.
-/// `w[t] = r_into(t) + γ V(t)`.
-#[inline]
-fn dense_row(q: &mut [f64], targets: &[u32], p: &[f64], gamma: f64, w: &[f64]) -> (f64, f64) {
-    let mut best = f64::NEG_INFINITY;
-    let mut dq = 0.0f64;
-    for ((qk, &t), &pk) in q.iter_mut().zip(targets).zip(p) {
-        let new = pk * w[t as usize] + (1.0 - pk) * gamma * *qk;
         dq = dq.max((new - *qk).abs());
         *qk = new;
         best = best.max(new);

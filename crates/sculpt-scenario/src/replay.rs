@@ -49,8 +49,8 @@ pub struct Phase {
     pub greedy_path: Vec<StateId>,
     /// How it ended.
     pub end: PathEnd,
-    /// The goals at that moment (a feature target's resolved via-points).
-    pub goals: Vec<StateId>,
+    /// The states with `V > 0` from which the greedy path runs into a loop.
+    pub looping_from: Vec<StateId>,
     /// Controller executions so far (P learnt).
     pub executions: u64,
     /// Every pair, in pair order.
@@ -271,13 +271,18 @@ impl Scenario {
             converged,
             greedy_path: path.states,
             end: path.end,
-            goals: l.task().goals.clone(),
+            looping_from: (0..self.graph.states() as u32)
+                .map(StateId)
+                .filter(|&s| !l.is_goal(s) && l.v(s) > 1e-9)
+                .filter(|&s| matches!(l.greedy_path(s).end, PathEnd::Loop(_)))
+                .collect(),
             executions,
             pairs,
         }
     }
 
-    fn names(&self, states: &[StateId]) -> String {
+    /// States as `a → b → c`, by name.
+    pub fn names(&self, states: &[StateId]) -> String {
         states
             .iter()
             .map(|&s| self.state_name(s))
@@ -356,13 +361,9 @@ impl Scenario {
             Check::LoopFree => {
                 // From every state with V > 0, the greedy path repeats no state.
                 let looping: Vec<&str> = phase
-                    .pairs
+                    .looping_from
                     .iter()
-                    .map(|r| r.from)
-                    .collect::<std::collections::BTreeSet<_>>()
-                    .into_iter()
-                    .filter(|&s| self.loops_from(phase, s))
-                    .map(|s| self.state_name(s))
+                    .map(|&s| self.state_name(s))
                     .collect();
                 let seen = if looping.is_empty() {
                     "no loop".into()
@@ -391,41 +392,6 @@ impl Scenario {
             passed,
             seen,
         })
-    }
-
-    /// Whether the greedy policy of `phase`'s tables loops from `s` (only
-    /// states with `V > 0` count).
-    fn loops_from(&self, phase: &Phase, s: StateId) -> bool {
-        let best = |s: StateId| -> Option<&crate::PairRow> {
-            let range = self.graph.pairs(s);
-            let mut best: Option<&crate::PairRow> = None;
-            for r in &phase.pairs[range] {
-                if best.is_none_or(|b| r.q > b.q) {
-                    best = Some(r);
-                }
-            }
-            best
-        };
-        let is_goal = |s: StateId| phase.goals.contains(&s);
-        match best(s) {
-            Some(r) if r.q > 1e-9 && !is_goal(s) => {}
-            _ => return false,
-        }
-        let mut seen = std::collections::HashSet::from([s]);
-        let mut here = s;
-        while let Some(r) = best(here) {
-            if is_goal(here) {
-                return false;
-            }
-            here = r.to;
-            if is_goal(here) {
-                return false;
-            }
-            if !seen.insert(here) {
-                return true;
-            }
-        }
-        false
     }
 
     /// Sweeps to settle on the final route from scratch, without advice and
