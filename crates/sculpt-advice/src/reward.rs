@@ -77,9 +77,13 @@ pub trait UserRewardFn: Send + Sync {
 #[derive(Clone)]
 pub enum RewardModel {
     /// The paper's experiment (the default): for a positive bias
-    /// `f₁ = ω*(bias) · ((1 − γ) Q(s, a) − r_τ)`, 0 where that upper bound
-    /// is negative (a recommendation never punishes); for a negative bias
-    /// `f₂ = max(ω_*(bias), −max_{b≠a} Q(s, b) − r_τ)`; 0 for a zero bias.
+    /// `f₁ = ω*(bias) · U`, with `U = (1 − γ) Q(s, a) − r_τ` the upper
+    /// bound, and 0 where `U ≤ 0` (a recommendation never punishes); for a
+    /// negative bias `f₂ = min(0, max(ω_*(bias), ω*(|bias|) · L'))`, with
+    /// `L' = −max_{b≠a} Q(s, b) − r_τ` (a discouragement never rewards, and
+    /// approaches the lower bound without reaching it); 0 for a zero bias.
+    /// See the crate docs, "The bounds case by case", for why each clamp
+    /// is there.
     Paper,
     /// The generic form `f₁ = k · ω*(bias)`, still held below the upper
     /// bound (`min(k ω*, ω* U)` with `U` the upper bound, never negative);
@@ -171,7 +175,7 @@ impl RewardModel {
 
 /// The paper's transforms: for a positive bias `ω* · U` (with `U` the upper
 /// bound, 0 when `U ≤ 0`), capped by `k · ω*` unless `bound_only`; for a
-/// negative bias `max(ω_*, −max_{b≠a} Q − r_τ)`.
+/// negative bias [`discouragement`].
 fn paper(ctx: &PairContext, bound_only: f64, k: f64) -> f64 {
     let x = ctx.bias as f64;
     match ctx.bias {
@@ -188,9 +192,31 @@ fn paper(ctx: &PairContext, bound_only: f64, k: f64) -> f64 {
                 bounded.min(k * w)
             }
         }
-        b if b < 0 => omega_lower(x).max(-ctx.max_q_other - ctx.task_reward),
+        b if b < 0 => discouragement(ctx),
         _ => 0.0,
     }
+}
+
+/// `f₂` for a negative bias `x`: `min(0, max(ω_*(x), ω*(−x) · L'))` with
+/// `L' = −max_{b≠a} Q(s, b) − r_τ(s, a)`.
+///
+/// - As printed, `f₂ = max(ω_*, L')` is positive whenever `L' > 0`, i.e.
+///   whenever every other action at `s` is worth less than `−r_τ(s, a)`
+///   (they all lead towards states to avoid): the discouraged pair would be
+///   *rewarded*, above its upper bound, and can close a loop. The outer
+///   `min(0, ·)` forbids that: a discouragement never rewards.
+/// - As printed, `f₂` reaches `L'` exactly after finitely many
+///   discouragements; where `L'` equals the lower bound (the other actions
+///   are worth at least as much as `a`) the pair then sits *on* the bound,
+///   which the paper states strictly. On a transition into a goal whose
+///   alternatives are worth 0 (dead ends) that makes the goal transition
+///   worth exactly 0, a tie the greedy policy may break towards the dead
+///   end. Weighting the bound by `ω*(−x) ∈ [½, 1)`, as `f₁` weights the
+///   upper bound, approaches it as advice accumulates without reaching it.
+fn discouragement(ctx: &PairContext) -> f64 {
+    let x = ctx.bias as f64;
+    let l_other = -ctx.max_q_other - ctx.task_reward;
+    omega_lower(x).max(omega_star(-x) * l_other).min(0.0)
 }
 
 /// The potentials `Φ(t) = k · ω*(β(t))` of [`RewardModel::Potential`], one per
@@ -223,16 +249,69 @@ mod tests {
     }
 
     #[test]
+    fn weights_are_the_papers() {
+        // ω*(x) = x / (1 + x) and ω_*(x) = x / 10, compared with literals.
+        assert_eq!(omega_star(1.0), 0.5);
+        assert_eq!(omega_star(3.0), 0.75);
+        assert_eq!(omega_lower(-1.0), -0.1);
+        assert_eq!(omega_lower(-3.0), -0.3);
+        assert_eq!(omega_lower(-10.0), -1.0);
+    }
+
+    #[test]
     fn paper_quadruple() {
         let m = RewardModel::Paper;
         // bias 2: ω* = 2/3 of the upper bound 0.1 · 50 = 5.
         assert!((m.user_reward(&ctx(2, 50.0, 40.0)).unwrap() - 10.0 / 3.0).abs() < 1e-12);
-        // Negative bias: −0.1 per discouragement, not below −max_{b≠a} Q.
-        assert_eq!(m.user_reward(&ctx(-3, 50.0, 40.0)), Some(omega_lower(-3.0)));
-        assert_eq!(m.user_reward(&ctx(-30, 50.0, 0.5)), Some(-0.5));
+        // The task reward enters the upper bound: 0.1 · 50 − (−2) = 7.
+        let with_task = PairContext { task_reward: -2.0, ..ctx(1, 50.0, 40.0) };
+        assert!((m.user_reward(&with_task).unwrap() - 3.5).abs() < 1e-12);
+        // Negative bias: −0.1 per discouragement while far from the bound.
+        assert_eq!(m.user_reward(&ctx(-3, 50.0, 40.0)), Some(-0.3));
+        // Near the bound: ω*(30) · (−max_{b≠a} Q − r_τ) = (30/31) · (−0.5).
+        let v = m.user_reward(&ctx(-30, 50.0, 0.5)).unwrap();
+        assert!((v - (-0.5 * 30.0 / 31.0)).abs() < 1e-15, "{v}");
+        assert!(v > -0.5, "strictly above the bound");
         assert_eq!(m.user_reward(&ctx(0, 50.0, 40.0)), Some(0.0));
         // A negative upper bound: a recommendation never punishes.
         assert_eq!(m.user_reward(&ctx(5, -1.0, 0.0)), Some(0.0));
+        assert_eq!(m.user_reward(&ctx(5, 0.0, 0.0)), Some(0.0));
+    }
+
+    #[test]
+    fn f2_takes_the_other_actions_only() {
+        // a is the best action (Q 0.8) and the others are worth 0.3: the
+        // bound uses max_{b≠a} Q = 0.3, not max_b Q = 0.8.
+        let c = PairContext {
+            bias: -20,
+            gamma: 0.9,
+            q: 0.8,
+            max_q_other: 0.3,
+            max_q: 0.8,
+            task_reward: 0.0,
+        };
+        let v = RewardModel::Paper.user_reward(&c).unwrap();
+        assert!((v - (-0.3 * 20.0 / 21.0)).abs() < 1e-15, "{v}");
+    }
+
+    #[test]
+    fn a_discouragement_never_rewards() {
+        // Every other action at s is worth less than 0 (they lead towards a
+        // state to avoid): −max_{b≠a} Q − r_τ = 9 > 0. As printed, f₂ would
+        // be +9; it is 0.
+        let c = PairContext {
+            bias: -1,
+            gamma: 0.9,
+            q: 0.5,
+            max_q_other: -9.0,
+            max_q: 0.5,
+            task_reward: 0.0,
+        };
+        assert_eq!(RewardModel::Paper.user_reward(&c), Some(0.0));
+        assert_eq!(RewardModel::Generic { k: 1.0 }.user_reward(&c), Some(0.0));
+        // Just below zero, the weighted bound: (1/2) · (−0.02) = −0.01.
+        let c = PairContext { max_q_other: 0.02, ..c };
+        assert!((RewardModel::Paper.user_reward(&c).unwrap() + 0.01).abs() < 1e-15);
     }
 
     #[test]

@@ -363,7 +363,7 @@ impl<'g> TaskLearner<'g> {
     /// recommended state is turned into the pairs of a path from `from`
     /// (default: the task's start) to it, each recommended once. The path
     /// is the greedy path of the sub-task "reach s′" (learnt to convergence
-    /// by a fresh learner with `R = 100`, no advice, the same `p`), or, if
+    /// by a fresh learner with `R = 1`, no advice, the same `p`), or, if
     /// that sub-task does not converge within the sweep budget or its greedy
     /// path does not reach `s′`, the fewest-hops path of the graph.
     ///

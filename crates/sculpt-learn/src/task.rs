@@ -16,7 +16,9 @@ pub struct Task {
     /// The goal states (possibly none: a patrol task lives on intermediate
     /// rewards).
     pub goals: Vec<StateId>,
-    /// `R`, the reward on a transition into a goal (default 100).
+    /// `R`, the reward on a transition into a goal (default 1: the paper's
+    /// quadruple is not scale-free, and `ω_*`'s 0.1 per discouragement is
+    /// meant against values of order 1).
     pub final_reward: f64,
     /// Rewards (usually negative) on transitions into states to avoid.
     pub avoid: Vec<(StateId, f64)>,
@@ -25,12 +27,12 @@ pub struct Task {
 }
 
 impl Task {
-    /// Reach `goal` from `start` with `R = 100` and no other rewards.
+    /// Reach `goal` from `start` with `R = 1` and no other rewards.
     pub fn reach(start: StateId, goal: StateId) -> Task {
         Task {
             start,
             goals: vec![goal],
-            final_reward: 100.0,
+            final_reward: 1.0,
             avoid: Vec::new(),
             intermediate: Vec::new(),
         }

@@ -12,6 +12,11 @@ use sculpt_advice::{
 };
 use sculpt_learn::{LearnParams, PathEnd, Probabilities, Task, TaskLearner};
 
+/// The final reward of `Task::reach` (the default, 1).
+fn final_reward() -> f64 {
+    Task::reach(StateId(0), StateId(1)).final_reward
+}
+
 /// A fixed user reward on every advised pair.
 struct Fixed(f64);
 
@@ -68,7 +73,8 @@ fn chain(n: u32, r_v: f64) -> PathEnd {
 
 #[test]
 fn closed_form_is_the_exact_two_cycle_threshold() {
-    let (gamma, r) = (0.9f64, 100.0);
+    let (gamma, r) = (0.9f64, final_reward());
+    assert_eq!(r, 1.0, "the default R");
     for n in 1..5 {
         let bound = closed_form_upper_bound(gamma, n, r);
         assert_eq!(
@@ -110,16 +116,19 @@ fn the_general_bound_is_stricter_on_chains() {
         assert!(l.run(&p).unwrap().converged);
         let k = graph.pair(s_b, s_a).unwrap();
         let (r_v, (_, upper)) = (l.user_reward(k), l.bounds(k));
-        let general_limit = (1.0 - gamma) * gamma.powi(n as i32) * 100.0;
-        let closed = closed_form_upper_bound(gamma, n, 100.0);
+        let general_limit = (1.0 - gamma) * gamma.powi(n as i32) * final_reward();
+        let closed = closed_form_upper_bound(gamma, n, final_reward());
         assert!(
-            r_v < upper && r_v < general_limit && general_limit < closed,
+            r_v < upper && upper <= general_limit + 1e-12 && general_limit < closed,
             "n = {n}: {r_v} {upper} {general_limit} {closed}"
         );
-        // With a strong bias the paper's f₁ approaches the general limit.
+        // At the fixed point f₁ is exactly ω*(bias) times the upper bound
+        // (the discouraged forward pair only lowers Q, hence U, at R = 1).
+        let omega = 50.0 / 51.0;
         assert!(
-            r_v > 0.9 * general_limit,
-            "n = {n}: r_v {r_v}, limit {general_limit}"
+            (r_v - omega * upper).abs() < 1e-9,
+            "n = {n}: r_v {r_v}, ω* U {}",
+            omega * upper
         );
         assert_eq!(l.greedy_path(s_a).end, PathEnd::Goal);
     }

@@ -69,7 +69,7 @@ fn figure4_paths_a_b_c_and_the_naive_loop() {
     assert!(rows.len() > 10 && rows.windows(2).all(|w| w[0].sweep < w[1].sweep));
     assert!(rows.last().unwrap().user_reward > 0.0);
 
-    let (_, _, naive, _) = run(RewardModel::Unbounded { k: 100.0 });
+    let (_, _, naive, _) = run(RewardModel::Unbounded { k: 1.0 });
     assert!(
         matches!(naive.end, PathEnd::Loop(_)),
         "without the bounds the loop forms: {naive:?}"

@@ -115,7 +115,7 @@ fn value_iteration(c: &Case, gamma: f64) -> Vec<f64> {
             let mut best = f64::NEG_INFINITY;
             for k in offsets[s] as usize..offsets[s + 1] as usize {
                 let t = targets[k] as usize;
-                let r = if t == c.goal.get() { 100.0 } else { 0.0 };
+                let r = if t == c.goal.get() { 1.0 } else { 0.0 };
                 let new = c.p[k] * (r + gamma * v[t]) / (1.0 - gamma * (1.0 - c.p[k]));
                 change = change.max((new - q[k]).abs());
                 q[k] = new;
@@ -252,7 +252,7 @@ proptest! {
         let task = Task {
             start: StateId(0),
             goals: vec![],
-            final_reward: 100.0,
+            final_reward: 1.0,
             avoid: vec![],
             intermediate: vec![(StateId(0), StateId(1), 10.0), (StateId(1), StateId(2), 10.0), (StateId(2), StateId(0), 10.0)],
         };
@@ -316,7 +316,7 @@ fn figure3_loop_forms_without_the_bounds_only() {
         assert!(l.run(&p).unwrap().converged);
         l.greedy_path(a)
     };
-    let naive = run(RewardModel::Unbounded { k: 100.0 });
+    let naive = run(RewardModel::Unbounded { k: 1.0 });
     assert_eq!(naive.end, PathEnd::Loop(a), "{naive:?}");
     let bounded = run(RewardModel::Paper);
     assert_eq!(bounded.states, [a, b, goal]);

@@ -94,7 +94,7 @@ pub(crate) struct TaskDto {
 }
 
 fn default_final_reward() -> f64 {
-    100.0
+    1.0
 }
 
 #[derive(Clone, Debug, Deserialize)]
