@@ -333,8 +333,13 @@ impl Scenario {
                     .pairs
                     .iter()
                     .filter(|r| {
-                        (r.user_reward > 0.0 && r.user_reward >= r.bounds.1)
-                            || (r.user_reward < 0.0 && r.user_reward < r.bounds.0 - 1e-9)
+                        // A residue below NOISE is convergence error of the
+                        // smoothing, not a reward.
+                        const NOISE: f64 = 1e-9;
+                        let (lower, upper) = r.bounds;
+                        (r.user_reward > NOISE && r.user_reward >= upper)
+                            || (r.user_reward < -NOISE && r.user_reward <= lower)
+                            || r.user_reward > upper.max(0.0) + NOISE
                     })
                     .map(|r| {
                         format!(
