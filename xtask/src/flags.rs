@@ -27,14 +27,20 @@ xflags::xflags! {
         }
         /// Replay every scenario under `scenarios/` (what CI runs).
         cmd check {}
-        /// Regenerate the paper's results (Figures 3–6, the speed-up of
-        /// learning with advice, report.md and report.json) from the embedded
-        /// default scenario `scenarios/paper.ron`.
+        /// Regenerate the paper's results (Figures 3–6, survival curves of the
+        /// speed-up, the fading and smoothing figures, report.md and
+        /// report.json) from the embedded default scenario
+        /// `scenarios/paper.ron`.
         cmd reproduce-paper {
             /// Output folder (default target/reproduce-paper).
             optional --out out: PathBuf
-            /// Seeds for the learnt-P speed-up runs (default 20).
+            /// Seeds per condition of the learnt-P studies (default 200).
             optional --seeds seeds: usize
+            /// Compare with the committed golden report
+            /// (docs/golden/report.json) and docs/figure4.svg; exit 1 on drift.
+            optional --check
+            /// Rewrite the golden report and docs/figure4.svg from this run.
+            optional --bless
         }
         /// Print the harmonic controller's path, one ROW,COL per line, start
         /// first, goal last. Exit status 1 when the goal cannot be reached, 2

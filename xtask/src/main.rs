@@ -12,6 +12,7 @@ mod figures;
 mod flags;
 mod path;
 mod potential;
+mod report;
 mod reproduce_paper;
 mod run;
 

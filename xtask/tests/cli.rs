@@ -196,7 +196,7 @@ fn run_replays_scenarios_with_exit_statuses() {
     );
     let text = String::from_utf8(ok.stdout).unwrap();
     assert!(
-        text.contains("paper") && text.contains("7/7 expectations hold"),
+        text.contains("paper") && text.contains("8/8 expectations hold"),
         "{text}"
     );
     let doc: serde_json::Value =
@@ -265,7 +265,13 @@ fn reproduce_paper_writes_its_files() {
         "figure4.svg",
         "figure5.svg",
         "figure6.svg",
+        "survival-0.svg",
+        "survival-1.svg",
+        "survival-2.svg",
         "speedup.svg",
+        "fading-reward.svg",
+        "fading-route.svg",
+        "smoothing.svg",
         "report.md",
         "report.json",
     ] {
@@ -281,20 +287,37 @@ fn reproduce_paper_writes_its_files() {
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("report.json")).unwrap())
             .unwrap();
-    let labels: Vec<&str> = report["phases"]
-        .as_array()
-        .unwrap()
+    let run = &report["run"];
+    let phases = run["scales"][0]["figure4"]["phases"].as_array().unwrap();
+    let labels: Vec<&str> = phases
         .iter()
         .map(|p| p["label"].as_str().unwrap())
         .collect();
-    assert_eq!(labels, ["a", "b", "c", "naive"]);
-    assert_eq!(report["phases"][3]["loop_free"], false);
-    assert_eq!(report["phases"][2]["reached_target"], true);
-    assert_eq!(report["speedup"]["seeds"], 3);
+    assert_eq!(labels, ["a", "b", "c", "naive", "c-without-f2"]);
+    assert_eq!(phases[3]["loop_free"], false);
+    assert_eq!(phases[3]["route"]["end"]["kind"], "loop");
+    assert_eq!(phases[2]["route"]["end"]["kind"], "goal");
+    assert_eq!(run["config"]["budget"]["seeds"], 3);
+    assert_eq!(
+        run["config"]["final_rewards"],
+        serde_json::json!([1.0, 10.0, 100.0])
+    );
+    let loop_claim = run["claims"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["id"] == "loop_without_bounds")
+        .unwrap();
+    assert_eq!(loop_claim["holds"], true);
     let md = std::fs::read_to_string(out_dir.join("report.md")).unwrap();
     assert!(
-        md.contains("| Without the bounds the same advice forms the loop of Figure 3 | yes |"),
+        md.contains("| Without the bounds the same advice forms the loop of Figure 3 | paper world, P known, R = 1 | yes |"),
         "{md}"
     );
+    assert!(
+        md.contains("| claim | on | R = 1 | R = 10 | R = 100 |"),
+        "{md}"
+    );
+    assert!(!md.contains('±'), "censored counts are never mean ± sd");
     let _ = std::fs::remove_dir_all(&out_dir);
 }

@@ -264,7 +264,10 @@ mod tests {
         // bias 2: ω* = 2/3 of the upper bound 0.1 · 50 = 5.
         assert!((m.user_reward(&ctx(2, 50.0, 40.0)).unwrap() - 10.0 / 3.0).abs() < 1e-12);
         // The task reward enters the upper bound: 0.1 · 50 − (−2) = 7.
-        let with_task = PairContext { task_reward: -2.0, ..ctx(1, 50.0, 40.0) };
+        let with_task = PairContext {
+            task_reward: -2.0,
+            ..ctx(1, 50.0, 40.0)
+        };
         assert!((m.user_reward(&with_task).unwrap() - 3.5).abs() < 1e-12);
         // Negative bias: −0.1 per discouragement while far from the bound.
         assert_eq!(m.user_reward(&ctx(-3, 50.0, 40.0)), Some(-0.3));
@@ -310,7 +313,10 @@ mod tests {
         assert_eq!(RewardModel::Paper.user_reward(&c), Some(0.0));
         assert_eq!(RewardModel::Generic { k: 1.0 }.user_reward(&c), Some(0.0));
         // Just below zero, the weighted bound: (1/2) · (−0.02) = −0.01.
-        let c = PairContext { max_q_other: 0.02, ..c };
+        let c = PairContext {
+            max_q_other: 0.02,
+            ..c
+        };
         assert!((RewardModel::Paper.user_reward(&c).unwrap() + 0.01).abs() < 1e-15);
     }
 

@@ -77,7 +77,7 @@ impl GreedyPath {
 /// The learner of one task: its `Q`, bias and user-reward tables.
 ///
 /// A sweep updates every state-action pair `(s, a^t)` once (Table 1, as read
-/// in NOTES.md):
+/// in docs/readings.md):
 /// 1. the user reward `r_v` from the bias and the current `Q` through the
 ///    [`RewardModel`], smoothed: `r_v^i = r_v^(i−1) + α_v (r_v − r_v^(i−1))`;
 ///    the composite reward `r = r_τ + r_v^i`;

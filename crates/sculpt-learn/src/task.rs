@@ -106,7 +106,7 @@ pub struct LearnParams {
 }
 
 impl LearnParams {
-    /// The reading of NOTES.md: γ = 0.9, α_v = 0.1, tolerance 1e-10, at most
+    /// The reading of docs/readings.md: γ = 0.9, α_v = 0.1, tolerance 1e-10, at most
     /// 100 000 sweeps, synchronous.
     pub const PAPER: LearnParams = LearnParams {
         gamma: 0.9,

@@ -1,4 +1,4 @@
-//! The two upper bounds on chains (NOTES.md, "Bounds"): the paper's closed
+//! The two upper bounds on chains (docs/readings.md, "Bounds"): the paper's closed
 //! form `(1 − γ²) γ^(n−1) R` is the exact threshold at which a user reward on
 //! the backward pair of a chain closes a two-cycle; the general bound
 //! `(1 − γ) Q(s, a) − r_τ`, evaluated at the fixed point, is stricter (it

@@ -48,7 +48,7 @@ impl UserRewardFn for Printed {
     }
 }
 
-/// The printed `f₂` with only the clamp at 0 that NOTES.md adds.
+/// The printed `f₂` with only the clamp at 0 (docs/readings.md).
 struct PrintedClamped;
 
 impl UserRewardFn for PrintedClamped {
