@@ -10,8 +10,8 @@ use sculpt_scenario::{Scenario, Step};
 use serde::Serialize;
 
 use crate::claim::{Claim, ClaimId, Measure};
-use crate::value::{optimal_learner, route_value};
 use crate::{ExperimentError, Route};
+use sculpt_learn::{optimal_learner, route_value};
 
 /// The two pieces of advice of Figure 4, as pairs `(state, target)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

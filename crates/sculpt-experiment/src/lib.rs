@@ -49,7 +49,6 @@ mod route;
 mod smoothing;
 mod speedup;
 pub mod stats;
-pub mod value;
 pub mod worlds;
 
 pub use crate::claim::{Claim, ClaimId, Measure};
@@ -321,7 +320,7 @@ fn at_scale(
     let fig = figure4(s, r)?;
     let set = setting("paper world", s, r)?;
     let best_route: Vec<sculpt_advice::StateId> = {
-        let l = value::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
+        let l = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
         l.greedy_path(set.task.start).states
     };
     let conditions = [
@@ -390,7 +389,7 @@ fn fading_pair(
     set: &Setting<'_>,
     best: &[sculpt_advice::StateId],
 ) -> Result<(sculpt_advice::StateId, sculpt_advice::StateId), ExperimentError> {
-    let l = value::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
+    let l = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
     let start = set.task.start;
     set.graph
         .pairs(start)
@@ -437,7 +436,7 @@ fn more_studies(
     settings
         .iter()
         .map(|set| {
-            let best = value::optimal_learner(set.graph, &set.task, set.params, &set.p)?
+            let best = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?
                 .greedy_path(set.task.start)
                 .states;
             let conditions = [
@@ -476,7 +475,14 @@ fn adversarial(s: &Scenario, r: f64) -> Result<PhaseRecord, ExperimentError> {
     Ok(PhaseRecord {
         label: "adversarial".into(),
         route: Route::of(&s.world, &path.states, path.end),
-        true_value: value::route_value(&s.graph, &task, &p, s.params.gamma, &path.states, path.end),
+        true_value: sculpt_learn::route_value(
+            &s.graph,
+            &task,
+            &p,
+            s.params.gamma,
+            &path.states,
+            path.end,
+        ),
         sweeps: report.sweeps,
         converged: report.converged,
         loop_free: loop_free(&l),

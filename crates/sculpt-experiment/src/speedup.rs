@@ -22,7 +22,6 @@ use serde::Serialize;
 
 use crate::ExperimentError;
 use crate::stats::{CensoredSummary, Outcome, fisher_exact, log_rank};
-use crate::value::route_value;
 
 /// Within this fraction of the reference value, learning is over.
 pub const WITHIN: f64 = 0.01;
@@ -138,15 +137,7 @@ impl Setting<'_> {
     }
 
     fn true_value(&self, l: &TaskLearner<'_>) -> f64 {
-        let path = l.greedy_path(self.task.start);
-        route_value(
-            self.graph,
-            &self.task,
-            &self.p,
-            self.params.gamma,
-            &path.states,
-            path.end,
-        )
+        sculpt_learn::greedy_value(l, &self.p)
     }
 
     /// The route and value the condition converges to with P known.
@@ -171,17 +162,8 @@ impl Setting<'_> {
         for a in &c.advice {
             l.advise(a, &self.p)?;
         }
-        let mut last_outside = 0;
-        loop {
-            let s = l.sweep(&self.p)?;
-            if self.true_value(&l) < (1.0 - WITHIN) * reference {
-                last_outside = s.sweep;
-            }
-            let done = s.max_dq < self.params.tolerance && s.max_drv < self.params.tolerance;
-            if done || s.sweep >= self.params.max_sweeps {
-                return Ok((last_outside + 1, s.sweep));
-            }
-        }
+        let r = sculpt_learn::sweeps_to_value(&mut l, &self.p, reference, WITHIN)?;
+        Ok((r.to_criterion, r.to_tolerance))
     }
 
     /// One P-learnt run: executions until within the criterion for good.

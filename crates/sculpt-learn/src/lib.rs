@@ -8,6 +8,10 @@
 //!   policy and path with loop and dead-end detection, and the sweeps needed
 //!   to settle on the final route.
 //! - [`sweep_all`]: several tasks at once, in parallel (rayon).
+//! - True values ([`route_value`], [`greedy_value`], [`optimal_learner`])
+//!   and the speed of learning with P known ([`sweeps_to_value`],
+//!   [`advice_speedup`]): when the greedy route's value under the true
+//!   probabilities comes within a tolerance of a reference for good.
 //! - [`explore`]: `P(t | s, a^t)` learnt from executions in
 //!   `sculpt-topo`'s simulator ([`Counts`] with a Beta prior, ε-greedy
 //!   episodes from the start), and targets given as visual features.
@@ -40,6 +44,7 @@ mod engine;
 mod error;
 mod explore;
 mod task;
+mod value;
 
 pub use crate::engine::{GreedyPath, HistoryRow, PathEnd, RunReport, SweepReport, TaskLearner};
 pub use crate::error::LearnError;
@@ -48,6 +53,10 @@ pub use crate::explore::{
     model_probabilities,
 };
 pub use crate::task::{LearnParams, Probabilities, Task, Update};
+pub use crate::value::{
+    SweepsToValue, advice_speedup, greedy_value, optimal_learner, route_value, sweeps_to_value,
+    task_reward,
+};
 
 use rayon::prelude::*;
 

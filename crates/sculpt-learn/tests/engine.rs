@@ -65,7 +65,8 @@ fn user_reward_is_smoothed_and_used_in_the_same_sweep() {
         )
         .unwrap();
         let (gamma, alpha) = (0.9, 0.1);
-        let (mut q1, mut q2) = (l.q(k1), q2_star);
+        assert!((l.q(k1) - 0.9).abs() < 1e-9);
+        let mut q2 = q2_star;
         let (mut rv1, mut rv2) = (0.0f64, 0.0f64);
         for sweep in 1..=30 {
             // Targets from the row's old values: bias +1 on a², −1 on a¹.
@@ -73,7 +74,7 @@ fn user_reward_is_smoothed_and_used_in_the_same_sweep() {
             let f1 = (-0.1f64).max(0.5 * (-q2)).min(0.0); // ω_*(−1) vs ω*(1) L'
             rv2 += alpha * (f2 - rv2);
             rv1 += alpha * (f1 - rv1);
-            q1 = rv1 + gamma * 1.0;
+            let q1 = rv1 + gamma * 1.0;
             q2 = p02 * (rv2 + gamma * 1.0) + (1.0 - p02) * gamma * q2;
             l.sweep(&p).unwrap();
             for (k, q, rv) in [(k1, q1, rv1), (k2, q2, rv2)] {

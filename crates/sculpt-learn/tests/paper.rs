@@ -320,3 +320,33 @@ fn bad_input_is_refused() {
         .unwrap_err();
     assert!(err.to_string().contains("not applicable"), "{err}");
 }
+
+/// One breadth-first rule: the world's `fewest_hops` and the graph's (the
+/// fallback of state advice) return the same path for every pair of
+/// via-points of the paper world, ties included (neighbours in ascending
+/// order, the first to reach a state is its parent).
+#[test]
+fn world_and_graph_agree_on_fewest_hops() {
+    let world = paper_world();
+    let graph = common::graph(&world);
+    let n = world.via_point_count() as u32;
+    let mut compared = 0;
+    for a in 0..n {
+        for b in 0..n {
+            let from_world =
+                world.fewest_hops(sculpt_topo::ViaPointId(a), sculpt_topo::ViaPointId(b));
+            let from_graph = graph.fewest_hops(StateId(a), StateId(b)).ok().map(|pairs| {
+                std::iter::once(a)
+                    .chain(pairs.iter().map(|&k| graph.target(k).0))
+                    .map(sculpt_topo::ViaPointId)
+                    .collect::<Vec<_>>()
+            });
+            assert_eq!(from_world, from_graph, "{a} → {b}");
+            compared += usize::from(from_world.as_ref().is_some_and(|p| p.len() > 2));
+        }
+    }
+    assert!(
+        compared > 100,
+        "enough multi-hop pairs compared: {compared}"
+    );
+}

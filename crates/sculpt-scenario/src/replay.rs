@@ -148,13 +148,7 @@ impl Scenario {
     pub fn replay(&self) -> Result<Replay, ScenarioError> {
         let loc = self.locator();
         let fail = |e: sculpt_learn::LearnError| loc.at(1, 1, e.to_string(), "");
-        let mut learner = TaskLearner::new(
-            &self.graph,
-            self.task.clone(),
-            self.params,
-            self.model.clone(),
-        )
-        .map_err(fail)?;
+        let mut learner = self.learner().map_err(fail)?;
         let mut advice_text = Vec::new();
         let mut phases = Vec::new();
         // Where P comes from: fixed, or the simulator's counts so far.
@@ -382,7 +376,8 @@ impl Scenario {
                 )
             }
             Check::SpeedupAtLeast(x) => {
-                let (plain, advised) = self.sweeps_to_route()?;
+                let (plain, advised) = self.speedup()?;
+                let (plain, advised) = (plain.to_criterion, advised.to_criterion);
                 let ratio = plain as f64 / advised.max(1) as f64;
                 (
                     format!("speed-up at least {x}"),
@@ -399,9 +394,25 @@ impl Scenario {
         })
     }
 
-    /// Sweeps to settle on the final route from scratch, without advice and
-    /// with the timeline's advice given before the first sweep (known P).
-    pub fn sweeps_to_route(&self) -> Result<(usize, usize), ScenarioError> {
+    /// A fresh learner of this scenario's task, parameters and reward model:
+    /// the one constructor every replay and measurement uses.
+    pub fn learner(&self) -> Result<TaskLearner<'_>, sculpt_learn::LearnError> {
+        TaskLearner::new(
+            &self.graph,
+            self.task.clone(),
+            self.params,
+            self.model.clone(),
+        )
+    }
+
+    /// The speed-up of the timeline's advice with P known
+    /// ([`sculpt_learn::advice_speedup`]): sweeps from scratch until the
+    /// greedy route's true value is within 1 % of the value of its final
+    /// route for good, without advice and with all of the timeline's advice
+    /// given before the first sweep.
+    pub fn speedup(
+        &self,
+    ) -> Result<(sculpt_learn::SweepsToValue, sculpt_learn::SweepsToValue), ScenarioError> {
         let loc = self.locator();
         let fail = |e: sculpt_learn::LearnError| loc.at(1, 1, e.to_string(), "");
         let p = match self.probabilities {
@@ -414,27 +425,14 @@ impl Scenario {
                 ));
             }
         };
-        let mut plain = TaskLearner::new(
-            &self.graph,
-            self.task.clone(),
-            self.params,
-            self.model.clone(),
-        )
-        .map_err(fail)?;
-        let (_, plain_sweeps) = plain.run_until_stable_path(&p).map_err(fail)?;
-        let mut advised = TaskLearner::new(
-            &self.graph,
-            self.task.clone(),
-            self.params,
-            self.model.clone(),
-        )
-        .map_err(fail)?;
-        for step in &self.timeline {
-            if let Step::Advise(a) = step {
-                advised.advise(a, &p).map_err(fail)?;
-            }
-        }
-        let (_, advised_sweeps) = advised.run_until_stable_path(&p).map_err(fail)?;
-        Ok((plain_sweeps, advised_sweeps))
+        let advice: Vec<Advice> = self
+            .timeline
+            .iter()
+            .filter_map(|s| match s {
+                Step::Advise(a) => Some(*a),
+                _ => None,
+            })
+            .collect();
+        sculpt_learn::advice_speedup(&|| self.learner(), &advice, &p, 0.01).map_err(fail)
     }
 }

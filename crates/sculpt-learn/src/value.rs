@@ -2,8 +2,9 @@
 //! and the task reward alone (no user reward), the yardstick of "learning is
 //! over" and of "the best path".
 
-use sculpt_advice::{Graph, StateId};
-use sculpt_learn::{LearnError, LearnParams, PathEnd, Probabilities, Task, TaskLearner};
+use sculpt_advice::{Advice, Graph, StateId};
+
+use crate::{LearnError, LearnParams, PathEnd, Probabilities, Task, TaskLearner};
 
 /// The task reward `r_τ(s, a^t)`: `R` into a goal, the avoid reward of `t`,
 /// and the intermediate reward of the pair.
@@ -83,7 +84,7 @@ pub fn route_value(
 }
 
 /// The optimal value of every state under the task reward alone: the
-/// learner without advice, run to 1e-13.
+/// learner without advice (paper model), run to 1e-13.
 pub fn optimal_learner<'g>(
     graph: &'g Graph,
     task: &Task,
@@ -105,9 +106,123 @@ pub fn optimal_learner<'g>(
     Ok(l)
 }
 
+/// The true value of `learner`'s greedy route from the task's start under
+/// `p` (task reward only).
+pub fn greedy_value(learner: &TaskLearner<'_>, p: &Probabilities) -> f64 {
+    let path = learner.greedy_path(learner.task().start);
+    route_value(
+        learner.graph(),
+        learner.task(),
+        p,
+        learner.params().gamma,
+        &path.states,
+        path.end,
+    )
+}
+
+/// What [`sweeps_to_value`] measured.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SweepsToValue {
+    /// The first sweep after which the greedy route's true value stayed at
+    /// or above `(1 − within) · reference` until the run stopped.
+    pub to_criterion: usize,
+    /// Sweeps until the run met its tolerance (or its budget).
+    pub to_tolerance: usize,
+    /// Whether the tolerance was met.
+    pub converged: bool,
+}
+
+/// Learning speed, P known: runs `learner` (advice already given) sweep by
+/// sweep to its tolerance and reports when the greedy route's *true* value
+/// (under `p`, the true probabilities, which the learner also uses) came
+/// within `within` of `reference` for good.
+pub fn sweeps_to_value(
+    learner: &mut TaskLearner<'_>,
+    p: &Probabilities,
+    reference: f64,
+    within: f64,
+) -> Result<SweepsToValue, LearnError> {
+    let mut last_outside = 0;
+    loop {
+        let s = learner.sweep(p)?;
+        if greedy_value(learner, p) < (1.0 - within) * reference {
+            last_outside = s.sweep;
+        }
+        let tolerance = learner.params().tolerance;
+        let converged = s.max_dq < tolerance && s.max_drv < tolerance;
+        if converged || s.sweep >= learner.params().max_sweeps {
+            return Ok(SweepsToValue {
+                to_criterion: last_outside + 1,
+                to_tolerance: s.sweep,
+                converged,
+            });
+        }
+    }
+}
+
+/// The speed-up of `advice` with P known: sweeps from scratch until the
+/// greedy route's true value is within `within` of the value of the route
+/// each learner converges to, without and with the advice given before the
+/// first sweep. `new_learner` makes a fresh learner. Returns `(without,
+/// with)`.
+pub fn advice_speedup<'g>(
+    new_learner: &dyn Fn() -> Result<TaskLearner<'g>, LearnError>,
+    advice: &[Advice],
+    p: &Probabilities,
+    within: f64,
+) -> Result<(SweepsToValue, SweepsToValue), LearnError> {
+    let measure = |advice: &[Advice]| -> Result<SweepsToValue, LearnError> {
+        let mut reference = new_learner()?;
+        for a in advice {
+            reference.advise(a, p)?;
+        }
+        reference.run(p)?;
+        let value = greedy_value(&reference, p);
+        let mut l = new_learner()?;
+        for a in advice {
+            l.advise(a, p)?;
+        }
+        sweeps_to_value(&mut l, p, value, within)
+    };
+    Ok((measure(&[])?, measure(advice)?))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sweeps_to_value_counts_the_true_value_of_the_greedy_route() {
+        // 0 → {1, 2}; 1 → 4 → 5 → 3 (goal) is worth 0.729, 2 → 3 is worth
+        // 0.9. Before values arrive the tie goes to 1; the second
+        // synchronous sweep turns the route to 2 (within 1 % of 0.9 from
+        // then on); Q(0, a¹) settles at sweep 4 and sweep 5 changes nothing.
+        let g = Graph::from_adjacency(&[vec![1, 2], vec![4], vec![3], vec![], vec![5], vec![3]])
+            .unwrap();
+        let p = Probabilities::certain(&g);
+        let new = || {
+            TaskLearner::new(
+                &g,
+                Task::reach(StateId(0), StateId(3)),
+                LearnParams::PAPER,
+                sculpt_advice::RewardModel::Paper,
+            )
+        };
+        let mut l = new().unwrap();
+        let r = sweeps_to_value(&mut l, &p, 0.9, 0.01).unwrap();
+        assert_eq!((r.to_criterion, r.to_tolerance, r.converged), (2, 5, true));
+        // Advice along the best route cannot beat the sweep that carries
+        // its value: f₁ ∝ Q and f₂'s bound are 0 while Q is 0, so the first
+        // sweep still ties; the same 2 sweeps, and more to the tolerance.
+        let advice = [Advice::Pair {
+            state: StateId(0),
+            target: StateId(2),
+        }];
+        let (without, with) = advice_speedup(&new, &advice, &p, 0.01).unwrap();
+        assert_eq!(without, r);
+        assert_eq!(with.to_criterion, 2);
+        assert!(with.to_tolerance > without.to_tolerance);
+    }
 
     #[test]
     fn route_values_by_hand() {
