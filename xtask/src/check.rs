@@ -21,7 +21,7 @@ impl flags::Check {
             )));
         }
         replay_all(&files, None)?;
-        println!("{} scenarios checked", files.len());
+        crate::say!("{} scenarios checked", files.len());
         Ok(())
     }
 }

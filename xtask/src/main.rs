@@ -5,8 +5,6 @@
 //! (a goal that cannot be reached, an expectation that failed), 2 on bad
 //! input (a missing or malformed file, a bad cell, a bad flag).
 
-#![allow(clippy::print_stdout)]
-
 mod check;
 mod figures;
 mod flags;
@@ -44,11 +42,34 @@ impl Failure {
     }
 }
 
+/// Writes one line to stdout. A closed pipe (`cargo xtask run X | head`)
+/// ends the program quietly with status 0, as command-line tools do; any
+/// other write error is reported once and exits with status 2.
+pub(crate) fn say_line(args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(args).and_then(|()| out.write_all(b"\n")) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to stdout: {e}");
+        std::process::exit(2);
+    }
+}
+
+/// `println!` through [`say_line`]: safe on a closed pipe.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::say_line(format_args!($($arg)*))
+    };
+}
+pub(crate) use say;
+
 fn main() -> ExitCode {
     let flags = match flags::Xtask::from_env() {
         Ok(flags) => flags,
         Err(e) if e.is_help() => {
-            println!("{e}");
+            say!("{e}");
             return ExitCode::SUCCESS;
         }
         Err(e) => {

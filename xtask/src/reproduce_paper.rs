@@ -65,14 +65,14 @@ impl flags::ReproducePaper {
         .map_err(Failure::input)?;
         bar.finish_and_clear();
         let written = write_outputs(&out, &run, &paper).map_err(Failure::input)?;
-        println!(
+        crate::say!(
             "reproduce-paper: {} files in {} ({:.1} s)",
             written.len(),
             out.display(),
             started.elapsed().as_secs_f64()
         );
         for f in &written {
-            println!("  {}", f.display());
+            crate::say!("  {}", f.display());
         }
         if self.bless {
             bless(&root, &out).map_err(Failure::input)?;
@@ -153,7 +153,7 @@ fn bless(root: &Path, out: &Path) -> anyhow::Result<()> {
     // Compact: the golden report is compared, not read.
     std::fs::write(&golden, serde_json::to_string(&comparable(&report))? + "\n")?;
     std::fs::copy(out.join("figure4.svg"), root.join(FIGURE4))?;
-    println!("blessed {} and {}", golden.display(), FIGURE4);
+    crate::say!("blessed {} and {}", golden.display(), FIGURE4);
     Ok(())
 }
 
@@ -173,7 +173,7 @@ fn check(root: &Path, out: &Path) -> Result<(), Failure> {
         drift.push(format!("{FIGURE4} differs from the generated figure4.svg"));
     }
     if drift.is_empty() {
-        println!(
+        crate::say!(
             "reproduce-paper --check: the report matches {GOLDEN} (numbers to {TOLERANCE:e} relative) and {FIGURE4} is current"
         );
         return Ok(());

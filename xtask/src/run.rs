@@ -39,7 +39,7 @@ pub(crate) fn replay_all(files: &[PathBuf], json: Option<&Path>) -> Result<(), F
         let text = serde_json::to_string_pretty(&out).expect("JSON values serialise");
         std::fs::write(path, text + "\n")
             .map_err(|e| Failure::input(anyhow::anyhow!("cannot write {}: {e}", path.display())))?;
-        println!("wrote {}", path.display());
+        crate::say!("wrote {}", path.display());
     }
     if failed.is_empty() {
         Ok(())
@@ -53,7 +53,7 @@ pub(crate) fn replay_all(files: &[PathBuf], json: Option<&Path>) -> Result<(), F
 
 fn print_summary(s: &Scenario, r: &Replay, elapsed: std::time::Duration) {
     let passed = r.verdicts.iter().filter(|v| v.passed).count();
-    println!(
+    crate::say!(
         "{} — {} via-points, {} pairs; {}/{} expectations hold ({:.2} s)",
         s.name,
         s.world.via_point_count(),
@@ -64,7 +64,7 @@ fn print_summary(s: &Scenario, r: &Replay, elapsed: std::time::Duration) {
     );
     for p in &r.phases {
         let path: Vec<&str> = p.greedy_path.iter().map(|&v| s.state_name(v)).collect();
-        println!(
+        crate::say!(
             "  phase {:<8} sweeps {:>6}  path {}  ({:?})",
             p.label,
             p.sweeps,
@@ -74,6 +74,6 @@ fn print_summary(s: &Scenario, r: &Replay, elapsed: std::time::Duration) {
     }
     for v in &r.verdicts {
         let mark = if v.passed { "ok  " } else { "FAIL" };
-        println!("  {mark} [{}] {}: {}", v.phase, v.check, v.seen);
+        crate::say!("  {mark} [{}] {}: {}", v.phase, v.check, v.seen);
     }
 }

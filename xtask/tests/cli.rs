@@ -321,3 +321,27 @@ fn reproduce_paper_writes_its_files() {
     assert!(!md.contains('±'), "censored counts are never mean ± sd");
     let _ = std::fs::remove_dir_all(&out_dir);
 }
+
+/// `cargo xtask potential … | head -1`: the reader closes the pipe after one
+/// line; the command ends quietly (status 0, no panic, no backtrace).
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["potential", "--map", &turtlebot(), "--goal", "184,148"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("xtask runs");
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.contains('e'), "a CSV row of the field: {first:.80}");
+    // The reader is gone: the rest of the 384 rows meet a closed pipe.
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
