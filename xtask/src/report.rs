@@ -3,10 +3,14 @@
 
 use std::fmt::Write as _;
 
-use sculpt_experiment::{Claim, PaperRun, Study};
+use sculpt_experiment::{ALONG_A, ALPHA, Claim, NO_ADVICE, PaperRun, Study};
 
 fn yes(holds: bool) -> &'static str {
     if holds { "yes" } else { "**no**" }
+}
+
+fn executions(v: Option<f64>) -> String {
+    v.map_or_else(|| "not reached".into(), |x| format!("{x:.0} executions"))
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -190,7 +194,51 @@ fn study(md: &mut String, st: &Study) {
             cmp.other, cmp.baseline, cmp.log_rank.0, cmp.log_rank.1, cmp.fisher_p
         );
     }
+    why(md, st);
     md.push('\n');
+}
+
+/// What the study's numbers say, and the mechanism behind them.
+fn why(md: &mut String, st: &Study) {
+    let (Some(none), Some(along)) = (st.condition(NO_ADVICE), st.condition(ALONG_A)) else {
+        return;
+    };
+    let (a, b) = (none.sweeps_to_criterion[0], along.sweeps_to_criterion[0]);
+    let compare = if b < a {
+        "fewer"
+    } else if b == a {
+        "the same number of"
+    } else {
+        "more"
+    };
+    let ratio = along.sweeps_to_tolerance[0] as f64 / none.sweeps_to_tolerance[0].max(1) as f64;
+    let mechanism = if b >= a {
+        ": dynamic programming from Q = 0 carries the final reward one controller per sweep whatever the advice, and f₁ ∝ (1 − γ) Q is 0 until values arrive, so advice given up front cannot shorten that"
+    } else {
+        ""
+    };
+    let _ = writeln!(
+        md,
+        "\n*P known:* advice along (a) needs {compare} sweeps to the criterion ({b} against {a}){mechanism}. To the tolerance it needs {ratio:.1}× the sweeps: the smoothed user reward converges at the rate 1 − α_v, slower than Q."
+    );
+    let p = st.comparison(ALONG_A).map_or(1.0, |c| c.log_rank.1);
+    let (en, ea) = (&none.executions, &along.executions);
+    let sooner = ea.median.unwrap_or(f64::INFINITY) < en.median.unwrap_or(f64::INFINITY);
+    let verdict = if p < ALPHA && sooner {
+        "settles sooner"
+    } else {
+        "does not settle measurably sooner"
+    };
+    let _ = writeln!(
+        md,
+        "\n*P learnt:* with advice along (a) the robot {verdict} (log-rank p = {p:.3}). Without advice {}/{} runs settled, median {}; with it {}/{}, median {}. Advice pays where exploration must find a good route among many, and has nothing to add where the task alone settles within a few episodes.",
+        en.settled,
+        en.n,
+        opt(en.median),
+        ea.settled,
+        ea.n,
+        opt(ea.median)
+    );
 }
 
 fn fading(md: &mut String, run: &PaperRun) {

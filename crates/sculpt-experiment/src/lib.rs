@@ -60,8 +60,8 @@ pub use crate::figure4::{
 pub use crate::route::{Route, RouteEnd};
 pub use crate::smoothing::{ALPHAS, SWEEP_BUDGET, Smoothing, SmoothingRow, found_case, smoothing};
 pub use crate::speedup::{
-    ALONG_A, Budget, Comparison, Condition, ConditionResult, NO_ADVICE, Setting, Study, TUNING,
-    WITHIN, along, study,
+    ALONG_A, ALPHA, Budget, Comparison, Condition, ConditionResult, NO_ADVICE, Setting, Study,
+    TUNING, WITHIN, along, study,
 };
 
 use sculpt_advice::Advice;

@@ -326,7 +326,8 @@ impl Study {
         self.conditions.iter().find(|c| c.label == label)
     }
 
-    fn comparison(&self, label: &str) -> Option<&Comparison> {
+    /// The comparison of condition `label` with the first.
+    pub fn comparison(&self, label: &str) -> Option<&Comparison> {
         self.comparisons.iter().find(|c| c.other == label)
     }
 
