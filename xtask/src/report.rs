@@ -234,10 +234,10 @@ fn why(md: &mut String, st: &Study) {
         "\n*P learnt:* with advice along (a) the robot {verdict} (log-rank p = {p:.3}). Without advice {}/{} runs settled, median {}; with it {}/{}, median {}. Advice pays where exploration must find a good route among many, and has nothing to add where the task alone settles within a few episodes.",
         en.settled,
         en.n,
-        opt(en.median),
+        executions(en.median),
         ea.settled,
         ea.n,
-        opt(ea.median)
+        executions(ea.median)
     );
 }
 
