@@ -1,24 +1,40 @@
-//! Command-line grammar of `cargo xtask` (xflags).
+//! Command-line grammar of `cargo xtask` (xflags), and the help shown from it.
+//!
+//! The grammar below is the one source of the commands, their arguments and
+//! their help text. xflags renders the whole tree as one text; the functions
+//! after the grammar cut it into the top-level help (the commands, each with
+//! the first paragraph of its doc) and one section per command, so that
+//! `cargo xtask run --help` and `cargo xtask help run` show `run` only.
+//! Each command's doc starts with a one-sentence paragraph: its summary in
+//! the list of commands.
 
 use std::path::PathBuf;
+use std::sync::OnceLock;
 
 xflags::xflags! {
-    /// sculpt's commands. Run `cargo xtask <command> --help` for one command.
+    /// sculpt's commands: cargo xtask <command> [ARGS] [OPTIONS].
+    ///
+    /// `cargo xtask help <command>` (or `cargo xtask <command> --help`)
+    /// shows one command's arguments and options.
     cmd xtask {
-        /// Print the harmonic field of a map as CSV: one grid row per line,
-        /// each value in Rust's shortest round-trip `{:e}` form.
+        /// Print the harmonic field of a map as CSV.
+        ///
+        /// One grid row per line, each value in Rust's shortest round-trip
+        /// `{:e}` form. Exit status 2 on bad input.
         cmd potential {
-            /// Map file: a text map (`#` obstacle, `.` free), a PGM image, or a
-            /// ROS map_server YAML.
+            /// Map file (required): a text map (`#` obstacle, `.` free), a PGM
+            /// image, or a ROS map_server YAML.
             required --map map: PathBuf
-            /// Goal cell as ROW,COL (0-based, row 0 at the top).
+            /// Goal cell as ROW,COL (required; 0-based, row 0 at the top).
             required --goal goal: String
             /// Which field: `psi` (default; 1 at the goal, 0 on obstacles) or
             /// `phi` (= 1 - psi; 0 at the goal, 1 on obstacles).
             optional --field field: String
         }
-        /// Replay scenario files: a summary per scenario; exit status 0 when
-        /// every expectation holds, 1 when one fails, 2 on bad input.
+        /// Replay scenario files and check their expectations.
+        ///
+        /// A summary per scenario; exit status 0 when every expectation
+        /// holds, 1 when one fails, 2 on bad input.
         cmd run {
             /// Scenario files (RON).
             repeated files: PathBuf
@@ -27,10 +43,11 @@ xflags::xflags! {
         }
         /// Replay every scenario under `scenarios/` (what CI runs).
         cmd check {}
-        /// Regenerate the paper's results (Figures 3–6, survival curves of the
-        /// speed-up, the fading and smoothing figures, report.md and
-        /// report.json) from the embedded default scenario
-        /// `scenarios/paper.ron`.
+        /// Regenerate the paper's results: figures, report.md, report.json.
+        ///
+        /// Figures 3–6, survival curves of the speed-up, the fading and
+        /// smoothing figures, report.md and report.json, from the embedded
+        /// default scenario `scenarios/paper.ron`.
         cmd reproduce-paper {
             /// Output folder (default target/reproduce-paper).
             optional --out out: PathBuf
@@ -42,16 +59,277 @@ xflags::xflags! {
             /// Rewrite the golden report and docs/figure4.svg from this run.
             optional --bless
         }
-        /// Print the harmonic controller's path, one ROW,COL per line, start
-        /// first, goal last. Exit status 1 when the goal cannot be reached, 2
-        /// on bad input.
+        /// Print the harmonic controller's path from a start cell to a goal.
+        ///
+        /// One ROW,COL per line, start first, goal last. Exit status 1 when
+        /// the goal cannot be reached, 2 on bad input.
         cmd path {
-            /// Map file: a text map, a PGM image, or a ROS map_server YAML.
+            /// Map file (required): a text map, a PGM image, or a ROS
+            /// map_server YAML.
             required --map map: PathBuf
-            /// Goal cell as ROW,COL.
+            /// Goal cell as ROW,COL (required).
             required --goal goal: String
-            /// Start cell as ROW,COL.
+            /// Start cell as ROW,COL (required).
             required --start start: String
         }
+        /// Print the list of commands, or one command's arguments and options.
+        cmd help {
+            /// The command to describe; without it, the list of commands.
+            optional command: String
+        }
+    }
+}
+
+/// One command's part of xflags' help tree.
+struct Section {
+    /// Its name, as typed.
+    name: &'static str,
+    /// The lines after its `xtask NAME` header, trailing blank lines removed.
+    lines: Vec<&'static str>,
+}
+
+/// xflags' help tree, cut up.
+struct HelpTree {
+    /// The top-level doc (after the `xtask` header), up to its options.
+    doc: Vec<&'static str>,
+    /// The top-level `OPTIONS:` block (the `--help` flag every command takes).
+    options: Vec<&'static str>,
+    /// The commands, in grammar order.
+    commands: Vec<Section>,
+}
+
+fn trim_trailing_blanks(lines: &mut Vec<&str>) {
+    while lines.last().is_some_and(|l| l.trim().is_empty()) {
+        lines.pop();
+    }
+}
+
+/// Cuts the text xflags renders for the grammar: a top part (`xtask`, the
+/// doc, `OPTIONS:`, `SUBCOMMANDS:`), then per command a header line
+/// `xtask NAME` at the start of a line followed by its doc, `ARGS:` and
+/// `OPTIONS:`, indented.
+fn tree() -> &'static HelpTree {
+    static TREE: OnceLock<HelpTree> = OnceLock::new();
+    TREE.get_or_init(|| {
+        let mut top: Vec<&'static str> = Vec::new();
+        let mut commands: Vec<Section> = Vec::new();
+        for line in Xtask::HELP_.lines() {
+            if let Some(name) = line.strip_prefix("xtask ").filter(|n| !n.contains(' ')) {
+                commands.push(Section {
+                    name,
+                    lines: Vec::new(),
+                });
+            } else if let Some(section) = commands.last_mut() {
+                section.lines.push(line);
+            } else if line != "xtask" && line != "SUBCOMMANDS:" {
+                top.push(line);
+            }
+        }
+        for section in &mut commands {
+            trim_trailing_blanks(&mut section.lines);
+        }
+        let split = top
+            .iter()
+            .position(|l| *l == "OPTIONS:")
+            .unwrap_or(top.len());
+        let mut options = top.split_off(split);
+        trim_trailing_blanks(&mut top);
+        trim_trailing_blanks(&mut options);
+        HelpTree {
+            doc: top,
+            options,
+            commands,
+        }
+    })
+}
+
+/// The commands' names, in grammar order.
+pub(crate) fn command_names() -> impl Iterator<Item = &'static str> {
+    tree().commands.iter().map(|c| c.name)
+}
+
+/// Whether `name` is a command.
+pub(crate) fn is_command(name: &str) -> bool {
+    command_names().any(|c| c == name)
+}
+
+/// A command's summary: the first paragraph of its doc, on one line.
+fn summary(section: &Section) -> String {
+    section
+        .lines
+        .iter()
+        .map(|l| l.trim())
+        .take_while(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The top-level help: the doc, the commands with their summaries, the
+/// options.
+pub(crate) fn top_help() -> String {
+    let tree = tree();
+    let width = command_names().map(str::len).max().unwrap_or(0);
+    let mut out = String::from("cargo xtask\n");
+    for line in &tree.doc {
+        out.push_str(line);
+        out.push('\n');
+    }
+    out.push_str("\nCOMMANDS:\n");
+    for section in &tree.commands {
+        let line = format!("    {:width$}  {}", section.name, summary(section));
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    if !tree.options.is_empty() {
+        out.push('\n');
+        for line in &tree.options {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out.trim_end().to_string()
+}
+
+/// One command's help: its doc, arguments and options (with `--help`), or
+/// `None` for a name that is not a command.
+pub(crate) fn command_help(name: &str) -> Option<String> {
+    let tree = tree();
+    let section = tree.commands.iter().find(|c| c.name == name)?;
+    let mut out = format!("cargo xtask {name}\n");
+    let mut has_options = false;
+    for line in &section.lines {
+        // Section headings sit at the left margin, as in the top-level help.
+        let line = match line.trim() {
+            heading @ ("ARGS:" | "OPTIONS:") => {
+                has_options |= heading == "OPTIONS:";
+                heading
+            }
+            _ => line,
+        };
+        out.push_str(line);
+        out.push('\n');
+    }
+    // xflags accepts `--help` after every command; its text is the
+    // top-level options block.
+    let help_flag = tree.options.iter().skip_while(|l| l.trim() == "OPTIONS:");
+    out.push_str(if has_options { "\n" } else { "\nOPTIONS:\n" });
+    for line in help_flag {
+        out.push_str(line);
+        out.push('\n');
+    }
+    Some(out.trim_end().to_string())
+}
+
+/// Edit distance between `a` and `b` with adjacent transpositions (optimal
+/// string alignment): insertions, deletions, substitutions and swaps of two
+/// neighbouring characters each cost 1, so `rnu` is 1 from `run`.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    // Three rows of the dynamic programme: i − 2, i − 1 and i.
+    let mut before: Vec<usize> = vec![0; b.len() + 1];
+    let mut previous: Vec<usize> = (0..=b.len()).collect();
+    let mut current: Vec<usize> = vec![0; b.len() + 1];
+    for i in 1..=a.len() {
+        current[0] = i;
+        for j in 1..=b.len() {
+            let substitution = usize::from(a[i - 1] != b[j - 1]);
+            let mut d = (previous[j] + 1)
+                .min(current[j - 1] + 1)
+                .min(previous[j - 1] + substitution);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                d = d.min(before[j - 2] + 1);
+            }
+            current[j] = d;
+        }
+        std::mem::swap(&mut before, &mut previous);
+        std::mem::swap(&mut previous, &mut current);
+    }
+    previous[b.len()]
+}
+
+/// The command `typed` was probably meant to be: the closest by edit
+/// distance when at most a third of the longer name is wrong (the first in
+/// grammar order on a tie), else the only command it begins (`reproduce`).
+pub(crate) fn suggestion(typed: &str) -> Option<&'static str> {
+    let typed_len = typed.chars().count();
+    let closest = command_names()
+        .map(|c| (edit_distance(typed, c), c))
+        .filter(|&(d, c)| d > 0 && 3 * d <= typed_len.max(c.len()))
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, c)| c);
+    closest.or_else(|| {
+        let mut starting = command_names().filter(|c| typed_len >= 3 && c.starts_with(typed));
+        match (starting.next(), starting.next()) {
+            (Some(c), None) => Some(c),
+            _ => None,
+        }
+    })
+}
+
+/// The message for a command that does not exist: the suggestion if there
+/// is one, and the commands there are.
+pub(crate) fn unknown_command(typed: &str) -> String {
+    let mut msg = format!("unknown command `{typed}`");
+    if let Some(c) = suggestion(typed) {
+        msg.push_str(&format!("; did you mean `{c}`?"));
+    }
+    let known: Vec<String> = command_names().map(|c| format!("`{c}`")).collect();
+    msg.push_str(&format!(
+        "\nthe commands are {}; `cargo xtask help` describes them",
+        known.join(", ")
+    ));
+    msg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_tree_has_every_command_in_grammar_order() {
+        let names: Vec<&str> = command_names().collect();
+        assert_eq!(
+            names,
+            [
+                "potential",
+                "run",
+                "check",
+                "reproduce-paper",
+                "path",
+                "help"
+            ]
+        );
+        for section in &tree().commands {
+            assert!(
+                !summary(section).is_empty(),
+                "{} has a summary",
+                section.name
+            );
+        }
+        assert_eq!(tree().options.first(), Some(&"OPTIONS:"));
+    }
+
+    #[test]
+    fn edit_distance_counts_swaps_as_one() {
+        assert_eq!(edit_distance("rnu", "run"), 1);
+        assert_eq!(edit_distance("run", "run"), 0);
+        assert_eq!(edit_distance("", "path"), 4);
+        assert_eq!(edit_distance("chekc", "check"), 1);
+        assert_eq!(edit_distance("potential", "path"), 7);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(suggestion("rnu"), Some("run"));
+        assert_eq!(suggestion("pth"), Some("path"));
+        assert_eq!(suggestion("potental"), Some("potential"));
+        assert_eq!(suggestion("reproduce"), Some("reproduce-paper"));
+        assert_eq!(suggestion("reprodce-paper"), Some("reproduce-paper"));
+        assert_eq!(suggestion("hepl"), Some("help"));
+        assert_eq!(suggestion("frobnicate"), None);
+        assert_eq!(suggestion("xyz"), None);
+        assert_eq!(suggestion("r"), None);
     }
 }

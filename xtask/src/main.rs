@@ -3,7 +3,12 @@
 //!
 //! Exit status: 0 on success, 1 when the command ran but its answer is "no"
 //! (a goal that cannot be reached, an expectation that failed), 2 on bad
-//! input (a missing or malformed file, a bad cell, a bad flag).
+//! input (a missing or malformed file, a bad cell, a bad flag, an unknown
+//! command, for which the closest command is suggested).
+//!
+//! Help goes to stdout with status 0: `cargo xtask help` or `--help` lists
+//! the commands; `cargo xtask help COMMAND` or `cargo xtask COMMAND --help`
+//! shows that command only (see `flags.rs`, the grammar it comes from).
 
 mod check;
 mod figures;
@@ -14,6 +19,7 @@ mod report;
 mod reproduce_paper;
 mod run;
 
+use std::ffi::OsString;
 use std::process::ExitCode;
 
 use sculpt_grid::{Cell, Grid, LoadOptions};
@@ -66,14 +72,34 @@ macro_rules! say {
 pub(crate) use say;
 
 fn main() -> ExitCode {
-    let flags = match flags::Xtask::from_env() {
+    let args: Vec<OsString> = std::env::args_os().skip(1).collect();
+    if args.is_empty() {
+        eprintln!("error: a command is required\n\n{}", flags::top_help());
+        return ExitCode::from(2);
+    }
+    // The first word names the command: one that is not in the grammar is
+    // refused here, with a suggestion, before xflags' generic message.
+    let command = args.first().map(|a| a.to_string_lossy().into_owned());
+    if let Some(typed) = command.as_deref().filter(|c| !c.starts_with('-')) {
+        if !flags::is_command(typed) {
+            eprintln!("error: {}", flags::unknown_command(typed));
+            return ExitCode::from(2);
+        }
+    }
+    let known = command.as_deref().filter(|c| flags::is_command(c));
+    let flags = match flags::Xtask::from_vec(args) {
         Ok(flags) => flags,
+        // `--help` anywhere: the command's own help, or the top-level one.
         Err(e) if e.is_help() => {
-            say!("{e}");
+            say!("{}", help_text(known));
             return ExitCode::SUCCESS;
         }
         Err(e) => {
             eprintln!("error: {e}");
+            match known {
+                Some(c) => eprintln!("see `cargo xtask help {c}`"),
+                None => eprintln!("\n{}", flags::top_help()),
+            }
             return ExitCode::from(2);
         }
     };
@@ -83,12 +109,35 @@ fn main() -> ExitCode {
         flags::XtaskCmd::Run(cmd) => cmd.run(),
         flags::XtaskCmd::Check(cmd) => cmd.run(),
         flags::XtaskCmd::ReproducePaper(cmd) => cmd.run(),
+        flags::XtaskCmd::Help(cmd) => help(cmd.command.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure { code, error }) => {
             eprintln!("error: {error:#}");
             ExitCode::from(code)
+        }
+    }
+}
+
+/// The help of `command`, or the top-level help.
+fn help_text(command: Option<&str>) -> String {
+    command
+        .and_then(flags::command_help)
+        .unwrap_or_else(flags::top_help)
+}
+
+/// `cargo xtask help [COMMAND]`: the top-level help, or one command's; an
+/// unknown command is bad input.
+fn help(command: Option<&str>) -> Result<(), Failure> {
+    match command {
+        Some(c) if !flags::is_command(c) => Err(Failure::input(anyhow::anyhow!(
+            "{}",
+            flags::unknown_command(c)
+        ))),
+        _ => {
+            say!("{}", help_text(command));
+            Ok(())
         }
     }
 }

@@ -240,7 +240,7 @@ fn run_replays_scenarios_with_exit_statuses() {
     assert_eq!(out.status.code(), Some(2));
     assert!(
         String::from_utf8_lossy(&out.stderr)
-            .contains("no/such/scenario.ron:1:1: cannot read the scenario")
+            .contains("no/such/scenario.ron: no such scenario file")
     );
     let _ = std::fs::remove_file(&file);
 }
@@ -344,4 +344,203 @@ fn a_closed_pipe_ends_quietly() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// The commands of the grammar, in the order the help lists them.
+const COMMANDS: [&str; 6] = [
+    "potential",
+    "run",
+    "check",
+    "reproduce-paper",
+    "path",
+    "help",
+];
+
+fn stdout_of(out: &Output) -> String {
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+fn stderr_of(out: &Output) -> String {
+    String::from_utf8(out.stderr.clone()).unwrap()
+}
+
+/// The help of one command names only that command: no other command's
+/// header and none of the other commands' flags.
+#[test]
+fn run_help_shows_run_only() {
+    for args in [["run", "--help"], ["run", "-h"], ["help", "run"]] {
+        let out = xtask(&args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {}", stderr_of(&out));
+        assert!(out.stderr.is_empty(), "{args:?}: {}", stderr_of(&out));
+        let text = stdout_of(&out);
+        assert!(text.starts_with("cargo xtask run\n"), "{args:?}: {text}");
+        for wanted in ["<files>...", "--json <json>", "-h, --help"] {
+            assert!(text.contains(wanted), "{args:?} lacks {wanted}: {text}");
+        }
+        for other in [
+            "--map",
+            "--seeds",
+            "reproduce-paper",
+            "potential",
+            "COMMANDS:",
+        ] {
+            assert!(!text.contains(other), "{args:?} shows {other}: {text}");
+        }
+    }
+    assert_eq!(
+        xtask(&["run", "--help"]).stdout,
+        xtask(&["help", "run"]).stdout
+    );
+}
+
+#[test]
+fn every_command_has_its_own_help() {
+    for command in COMMANDS {
+        let out = xtask(&["help", command]);
+        assert_eq!(out.status.code(), Some(0), "{command}: {}", stderr_of(&out));
+        let text = stdout_of(&out);
+        assert!(
+            text.starts_with(&format!("cargo xtask {command}\n")),
+            "{command}: {text}"
+        );
+        assert_eq!(
+            text.matches("cargo xtask ").count(),
+            // `help`'s own text mentions none; the header is the only one.
+            1,
+            "{command}: one header, no other command's section: {text}"
+        );
+        assert_eq!(xtask(&[command, "--help"]).stdout, out.stdout, "{command}");
+    }
+    let path = stdout_of(&xtask(&["help", "path"]));
+    for flag in ["--map <map>", "--goal <goal>", "--start <start>"] {
+        assert!(path.contains(flag), "{path}");
+    }
+    let reproduce = stdout_of(&xtask(&["reproduce-paper", "--help"]));
+    for flag in ["--out <out>", "--seeds <seeds>", "--check", "--bless"] {
+        assert!(reproduce.contains(flag), "{reproduce}");
+    }
+}
+
+/// `help` and `--help` without a command: the commands, one line each with
+/// its summary, and no command's options.
+#[test]
+fn top_level_help_lists_the_commands() {
+    let out = xtask(&["help"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    assert!(out.stderr.is_empty());
+    let text = stdout_of(&out);
+    assert!(text.starts_with("cargo xtask\n"), "{text}");
+    let listed: Vec<&str> = text
+        .lines()
+        .skip_while(|l| *l != "COMMANDS:")
+        .skip(1)
+        .take_while(|l| !l.is_empty())
+        .map(|l| l.split_whitespace().next().unwrap())
+        .collect();
+    assert_eq!(listed, COMMANDS, "{text}");
+    let run = text.lines().find(|l| l.starts_with("    run ")).unwrap();
+    assert!(
+        run.ends_with(" Replay scenario files and check their expectations."),
+        "the first paragraph of run's doc: {run}"
+    );
+    for detail in ["--json", "--map", "--seeds", "<files>"] {
+        assert!(
+            !text.contains(detail),
+            "{detail} in the top-level help: {text}"
+        );
+    }
+    for flag in ["--help", "-h"] {
+        let other = xtask(&[flag]);
+        assert_eq!(other.status.code(), Some(0), "{flag}");
+        assert_eq!(other.stdout, out.stdout, "{flag}");
+    }
+    // `help --help` is the help of `help`.
+    let help = xtask(&["help", "--help"]);
+    assert_eq!(help.status.code(), Some(0));
+    assert!(stdout_of(&help).starts_with("cargo xtask help\n"));
+}
+
+/// A mistyped command: exit 2, nothing on stdout, the closest command
+/// suggested on stderr with the list of commands.
+#[test]
+fn an_unknown_command_suggests_the_closest() {
+    for (typed, meant) in [
+        ("rnu", "run"),
+        ("pth", "path"),
+        ("chekc", "check"),
+        ("potental", "potential"),
+        ("reproduce", "reproduce-paper"),
+    ] {
+        let out = xtask(&[typed, "scenarios/paper.ron"]);
+        assert_eq!(out.status.code(), Some(2), "{typed}");
+        assert!(out.stdout.is_empty(), "{typed}: {}", stdout_of(&out));
+        let msg = stderr_of(&out);
+        assert!(
+            msg.starts_with(&format!(
+                "error: unknown command `{typed}`; did you mean `{meant}`?\n"
+            )),
+            "{typed}: {msg}"
+        );
+        for command in COMMANDS {
+            assert!(msg.contains(&format!("`{command}`")), "{typed}: {msg}");
+        }
+    }
+    let out = xtask(&["frobnicate"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let msg = stderr_of(&out);
+    assert!(
+        msg.starts_with("error: unknown command `frobnicate`\n"),
+        "{msg}"
+    );
+    assert!(!msg.contains("did you mean"), "{msg}");
+}
+
+/// `help` about a command that does not exist: exit 2 on stderr, naming the
+/// commands there are (and the likely one).
+#[test]
+fn help_for_an_unknown_command_names_the_commands() {
+    let out = xtask(&["help", "rnu"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty(), "{}", stdout_of(&out));
+    let msg = stderr_of(&out);
+    assert!(
+        msg.contains("unknown command `rnu`; did you mean `run`?"),
+        "{msg}"
+    );
+    for command in COMMANDS {
+        assert!(msg.contains(&format!("`{command}`")), "{msg}");
+    }
+    let out = xtask(&["help", "nothing-like-it"]);
+    assert_eq!(out.status.code(), Some(2));
+    let msg = stderr_of(&out);
+    assert!(!msg.contains("did you mean"), "{msg}");
+    assert!(msg.contains("`reproduce-paper`"), "{msg}");
+    // Two commands to describe: bad input.
+    let out = xtask(&["help", "run", "path"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+}
+
+/// No command, or a bad flag after a known one: exit 2 on stderr, pointing
+/// to the help.
+#[test]
+fn a_missing_command_or_flag_points_to_the_help() {
+    let out = xtask(&[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let msg = stderr_of(&out);
+    assert!(msg.starts_with("error: a command is required\n"), "{msg}");
+    assert!(msg.contains("COMMANDS:"), "{msg}");
+    let out = xtask(&["path", "--map", "m.txt", "--goal", "0,0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let msg = stderr_of(&out);
+    assert!(
+        msg.contains("`--start`") && msg.contains("see `cargo xtask help path`"),
+        "{msg}"
+    );
+    let out = xtask(&["run", "--jsn", "x.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_of(&out).contains("--jsn"));
 }
