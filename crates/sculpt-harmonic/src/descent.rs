@@ -289,3 +289,343 @@ fn steepest_step(
     best.map(|(_, n, step)| (n, step))
         .ok_or(HarmonicError::Stalled { cell: here, psi: v })
 }
+
+/// Exact checks of the controller's rules on hand-made fields: ψ is given
+/// cell by cell (it need not be harmonic), so every expected cell, step and
+/// point below is worked out by hand from the documented rules.
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::{FRAC_1_SQRT_2, SQRT_2};
+    use std::sync::{Arc, OnceLock};
+
+    use nalgebra::{Point2, Vector2};
+    use sculpt_grid::{Cell, Grid, Occupancy};
+
+    use super::{cell_at, steepest_step};
+    use crate::{Field, GoalSet, HarmonicError, SmoothParams};
+
+    /// A grid from rows of `#` (obstacle) and `.` (free).
+    fn grid(rows: &[&str]) -> Grid {
+        Grid::from_fn(rows.len(), rows[0].len(), |c| {
+            if rows[c.row].as_bytes()[c.col] == b'#' {
+                Occupancy::Obstacle
+            } else {
+                Occupancy::Free
+            }
+        })
+    }
+
+    /// A field with the given ψ (row-major) and goals.
+    fn field(rows: &[&str], goals: &[Cell], psi: &[f64]) -> Field {
+        let g = grid(rows);
+        assert_eq!(psi.len(), g.len());
+        Field {
+            goals: GoalSet::new(&g, goals).unwrap(),
+            grid: Arc::new(g),
+            components: Arc::new(OnceLock::new()),
+            psi: psi.to_vec(),
+        }
+    }
+
+    #[test]
+    fn cell_at_floors_non_negative_points_and_rejects_negative_ones() {
+        assert_eq!(cell_at(Point2::new(0.0, 0.0)), Some(Cell::new(0, 0)));
+        assert_eq!(cell_at(Point2::new(2.75, 1.25)), Some(Cell::new(1, 2)));
+        assert_eq!(cell_at(Point2::new(3.0, 4.5)), Some(Cell::new(4, 3)));
+        assert_eq!(cell_at(Point2::new(-0.25, 1.5)), None);
+        assert_eq!(cell_at(Point2::new(1.5, -0.25)), None);
+        assert_eq!(cell_at(Point2::new(-0.1, -0.1)), None);
+    }
+
+    const FREE_3X4: [&str; 3] = ["....", "....", "...."];
+
+    fn step_from(values: &[f64], here: Cell) -> Result<(Cell, f64), HarmonicError> {
+        steepest_step(&grid(&FREE_3X4), here, &|i| values[i])
+    }
+
+    #[test]
+    fn steepest_step_divides_the_rise_by_the_step_length() {
+        // From (1, 1) at 0.1: right (1, 2) rises 0.5 per cell, the diagonal
+        // (0, 2) rises 0.65 over √2 ≈ 0.46 per cell: the orthogonal step wins.
+        #[rustfmt::skip]
+        let v = [
+            0.0, 0.0,  0.75, 0.0,
+            0.0, 0.1,  0.6,  0.0,
+            0.0, 0.0,  0.0,  0.0,
+        ];
+        assert_eq!(
+            step_from(&v, Cell::new(1, 1)).unwrap(),
+            (Cell::new(1, 2), 1.0)
+        );
+        // From (1, 1) at 0.5: right rises 0.05, the diagonal 0.2 / √2 ≈ 0.14.
+        #[rustfmt::skip]
+        let v = [
+            0.0, 0.0,  0.7,  0.0,
+            0.0, 0.5,  0.55, 0.0,
+            0.0, 0.0,  0.0,  0.0,
+        ];
+        assert_eq!(
+            step_from(&v, Cell::new(1, 1)).unwrap(),
+            (Cell::new(0, 2), SQRT_2)
+        );
+    }
+
+    #[test]
+    fn steepest_step_breaks_ties_towards_the_earlier_move() {
+        // Up, left and down all rise 0.3: up is the first move.
+        #[rustfmt::skip]
+        let v = [
+            0.0, 0.5, 0.0, 0.0,
+            0.5, 0.2, 0.0, 0.0,
+            0.0, 0.5, 0.0, 0.0,
+        ];
+        assert_eq!(
+            step_from(&v, Cell::new(1, 1)).unwrap(),
+            (Cell::new(0, 1), 1.0)
+        );
+    }
+
+    #[test]
+    fn steepest_step_stalls_with_the_value_where_it_stands() {
+        // (1, 2) at 0.9, every neighbour lower; other cells hold values that
+        // a misread of the index would find higher.
+        #[rustfmt::skip]
+        let v = [
+            0.05, 0.1, 0.2, 0.3,
+            0.15, 0.4, 0.9, 0.5,
+            0.05, 0.7, 0.6, 0.8,
+        ];
+        match step_from(&v, Cell::new(1, 2)) {
+            Err(HarmonicError::Stalled { cell, psi }) => {
+                assert_eq!(cell, Cell::new(1, 2));
+                assert_eq!(psi, 0.9);
+            }
+            other => panic!("expected a stall, got {other:?}"),
+        }
+        // From (2, 0) at 0.05: right (2, 1) rises 0.65, up 0.1, up-right
+        // (1, 1) 0.35 / √2 ≈ 0.25.
+        assert_eq!(
+            step_from(&v, Cell::new(2, 0)).unwrap(),
+            (Cell::new(2, 1), 1.0)
+        );
+        // From (0, 3) at 0.3: down (1, 3) rises 0.2, left (0, 2) falls,
+        // down-left (1, 2) rises 0.6 / √2 ≈ 0.42.
+        assert_eq!(
+            step_from(&v, Cell::new(0, 3)).unwrap(),
+            (Cell::new(1, 2), SQRT_2)
+        );
+    }
+
+    /// ψ = 2^c / 32 in both rows of a 2×6 map, goals the last column: the
+    /// bilinear gradient on row 0's centre line is exactly (½, 0) after
+    /// scaling, so the smooth path runs straight along y = ½.
+    fn doubling_corridor() -> Field {
+        let mut psi = Vec::new();
+        for _ in 0..2 {
+            for c in 0..6 {
+                psi.push(f64::from(1u32 << c) / 32.0);
+            }
+        }
+        field(
+            &["......", "......"],
+            &[Cell::new(0, 5), Cell::new(1, 5)],
+            &psi,
+        )
+    }
+
+    #[test]
+    fn descend_and_ascent_step_follow_the_corridor() {
+        let f = doubling_corridor();
+        let path = f.descend(Cell::new(1, 0)).unwrap();
+        let row1: Vec<Cell> = (0..6).map(|c| Cell::new(1, c)).collect();
+        assert_eq!(path.cells, row1);
+        assert_eq!(path.length, 5.0);
+        assert_eq!(
+            f.ascent_step(Cell::new(1, 2)).unwrap(),
+            Some(Cell::new(1, 3))
+        );
+        assert_eq!(
+            f.ascent_step(Cell::new(0, 4)).unwrap(),
+            Some(Cell::new(0, 5))
+        );
+        assert_eq!(f.ascent_step(Cell::new(1, 5)).unwrap(), None);
+        // A diagonal then an orthogonal step: length 1 + √2.
+        let f = field(
+            &["...", "..."],
+            &[Cell::new(1, 2)],
+            &[0.1, 0.2, 0.7, 0.15, 0.5, 1.0],
+        );
+        let path = f.descend(Cell::new(0, 0)).unwrap();
+        assert_eq!(
+            path.cells,
+            [Cell::new(0, 0), Cell::new(1, 1), Cell::new(1, 2)]
+        );
+        assert_eq!(path.length, SQRT_2 + 1.0);
+        assert_eq!(
+            f.ascent_step(Cell::new(0, 0)).unwrap(),
+            Some(Cell::new(1, 1))
+        );
+    }
+
+    fn straight_points(step: f64, to: f64) -> Vec<Point2<f64>> {
+        let n = ((to - 0.5) / step) as usize;
+        (0..=n)
+            .map(|k| Point2::new(0.5 + k as f64 * step, 0.5))
+            .collect()
+    }
+
+    #[test]
+    fn smooth_path_runs_straight_in_exact_steps() {
+        let f = doubling_corridor();
+        // Quarter steps from x = 0.5 to 5.0 (18 steps), then the goal centre.
+        let p = f
+            .smooth_path(Cell::new(0, 0), SmoothParams::default())
+            .unwrap();
+        let mut expected = straight_points(0.25, 5.0);
+        expected.push(Point2::new(5.5, 0.5));
+        assert_eq!(p.points, expected);
+        assert_eq!(p.length, 5.0);
+        // Half steps, budget ⌈(5 + 2) · 1 / 0.5⌉ = 14: 9 steps and the check.
+        let half = SmoothParams {
+            step: 0.5,
+            budget_factor: 1.0,
+        };
+        let p = f.smooth_path(Cell::new(0, 0), half).unwrap();
+        let mut expected = straight_points(0.5, 5.0);
+        expected.push(Point2::new(5.5, 0.5));
+        assert_eq!(p.points, expected);
+        assert_eq!(p.length, 5.0);
+        // Whole steps land on the goal's centre, which is not repeated;
+        // budget ⌈(5 + 2) · 2 / 1⌉ = 14 for 5 steps and the check.
+        let whole = SmoothParams {
+            step: 1.0,
+            budget_factor: 2.0,
+        };
+        let p = f.smooth_path(Cell::new(0, 0), whole).unwrap();
+        assert_eq!(p.points, straight_points(1.0, 5.5));
+        assert_eq!(p.length, 5.0);
+    }
+
+    #[test]
+    fn smooth_path_from_a_goal_is_its_centre() {
+        let f = doubling_corridor();
+        let p = f
+            .smooth_path(Cell::new(1, 5), SmoothParams::default())
+            .unwrap();
+        assert_eq!(p.points, [Point2::new(5.5, 1.5)]);
+        assert_eq!(p.length, 0.0);
+        // The smallest accepted budget factor.
+        let p = f
+            .smooth_path(
+                Cell::new(0, 5),
+                SmoothParams {
+                    step: 0.25,
+                    budget_factor: 1.0,
+                },
+            )
+            .unwrap();
+        assert_eq!(p.points, [Point2::new(5.5, 0.5)]);
+    }
+
+    #[test]
+    fn smooth_path_rejects_bad_parameters() {
+        // From a goal, so that an accepted bad value could not loop.
+        let f = doubling_corridor();
+        let goal = Cell::new(0, 5);
+        for step in [0.0, -0.25, f64::NAN, f64::INFINITY] {
+            let params = SmoothParams {
+                step,
+                budget_factor: 4.0,
+            };
+            match f.smooth_path(goal, params) {
+                Err(HarmonicError::InvalidParameter { name, .. }) => assert_eq!(name, "step"),
+                other => panic!("step {step}: {other:?}"),
+            }
+        }
+        for budget_factor in [0.5, 0.0, f64::NAN, f64::INFINITY] {
+            let params = SmoothParams {
+                step: 0.25,
+                budget_factor,
+            };
+            match f.smooth_path(goal, params) {
+                Err(HarmonicError::InvalidParameter { name, .. }) => {
+                    assert_eq!(name, "budget_factor")
+                }
+                other => panic!("budget factor {budget_factor}: {other:?}"),
+            }
+        }
+    }
+
+    fn smooth_failure(f: &Field, start: Cell, step: f64) -> (&'static str, f64, f64) {
+        let params = SmoothParams {
+            step,
+            budget_factor: 4.0,
+        };
+        match f.smooth_path(start, params) {
+            Err(HarmonicError::SmoothPathFailed { reason, x, y }) => (reason, x, y),
+            other => panic!("expected a smooth-path failure, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn smooth_path_stops_on_a_flat_gradient() {
+        // At (½, ½) the quad is 0.5, 0.5 / 0.5, 1: both one-sided slopes are
+        // zero. The cell path takes the diagonal.
+        let f = field(&["..", ".."], &[Cell::new(1, 1)], &[0.5, 0.5, 0.5, 1.0]);
+        assert_eq!(f.descend(Cell::new(0, 0)).unwrap().cells.len(), 2);
+        assert_eq!(
+            smooth_failure(&f, Cell::new(0, 0), 0.25),
+            ("found a flat gradient", 0.5, 0.5)
+        );
+    }
+
+    #[test]
+    fn smooth_path_stops_before_an_obstacle_or_the_edge() {
+        // Row 0 is wall; at (½, 3/2) the gradient is (½, −½): a whole step
+        // goes up-right into the wall cell (0, 1).
+        let f = field(&["##", ".."], &[Cell::new(1, 1)], &[0.0, 0.0, 0.5, 1.0]);
+        let (reason, x, y) = smooth_failure(&f, Cell::new(1, 0), 1.0);
+        assert_eq!(reason, "would enter an obstacle");
+        assert!((x - (0.5 + FRAC_1_SQRT_2)).abs() < 1e-12, "x {x}");
+        assert!((y - (1.5 - FRAC_1_SQRT_2)).abs() < 1e-12, "y {y}");
+        // One row: the same step leaves the map through its top edge.
+        let f = field(&[".."], &[Cell::new(0, 1)], &[0.5, 1.0]);
+        let (reason, x, y) = smooth_failure(&f, Cell::new(0, 0), 1.0);
+        assert_eq!(reason, "would enter an obstacle");
+        assert!((x - (0.5 + FRAC_1_SQRT_2)).abs() < 1e-12, "x {x}");
+        assert!((y - (0.5 - FRAC_1_SQRT_2)).abs() < 1e-12, "y {y}");
+    }
+
+    #[test]
+    fn bilinear_gradient_scales_by_the_largest_corner() {
+        #[rustfmt::skip]
+        let f = field(&["...", "...", "..."], &[Cell::new(2, 2)], &[
+            0.03,  0.25,   0.5,
+            0.125, 0.0625, 0.125,
+            0.25,  0.25,   0.5,
+        ]);
+        // Inside the quad of rows 1–2, columns 1–2 (fx = ¼, fy = ½); corners
+        // scaled by 0.5 to 0.125, 0.25 / 0.5, 1.
+        assert_eq!(
+            f.bilinear_gradient(Point2::new(1.75, 2.0)),
+            Vector2::new(0.3125, 0.46875)
+        );
+        // Above row 0 (fx = ½, fy = ¾): the row outside counts 0; corners
+        // 0, 0 / 0.25, 0.5 scaled to 0, 0 / 0.5, 1.
+        assert_eq!(
+            f.bilinear_gradient(Point2::new(2.0, 0.25)),
+            Vector2::new(0.375, 0.75)
+        );
+        // Left of column 0 (fx = ¾, fy = ½): corners 0, 0.125 / 0, 0.25
+        // scaled to 0, 0.5 / 0, 1.
+        assert_eq!(
+            f.bilinear_gradient(Point2::new(0.25, 2.0)),
+            Vector2::new(0.75, 0.375)
+        );
+        // Past the bottom-right centre (fx = fy = ¼): only (2, 2) is inside.
+        assert_eq!(
+            f.bilinear_gradient(Point2::new(2.75, 2.75)),
+            Vector2::new(-0.75, -0.75)
+        );
+    }
+}

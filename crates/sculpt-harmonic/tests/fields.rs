@@ -121,7 +121,7 @@ fn random_rectangles_250_descends_from_every_cell() {
 }
 
 /// On record: the classical φ form goes flat on this map and its descent
-/// stalls, which is why the crate computes ψ directly (NOTES.md, "Model").
+/// stalls, which is why the crate computes ψ directly (see docs/readings.md, "Model").
 #[test]
 fn phi_form_stalls_on_random_rectangles_250() {
     let g = rectangles(250, 250, 160, 24, 3);
@@ -493,4 +493,30 @@ fn ascent_steps_retrace_the_descent() {
         f.ascent_step(Cell::new(0, 0)),
         Err(HarmonicError::StartOnObstacle { .. })
     ));
+}
+
+/// On a 1×3 corridor with the goal at the end, `4ψ = Σ neighbours` (the
+/// outside 0) gives ψ = 1/15, 4/15, 1 by hand; the controller walks it.
+#[test]
+fn three_cell_corridor_matches_the_hand_solution() {
+    let g = grid(&["..."]);
+    let f = DirectSolver::new(&g)
+        .unwrap()
+        .field(&[Cell::new(0, 2)])
+        .unwrap();
+    assert!((f.psi(Cell::new(0, 0)) - 1.0 / 15.0).abs() < 1e-16);
+    assert!((f.psi(Cell::new(0, 1)) - 4.0 / 15.0).abs() < 1e-16);
+    assert_eq!(f.psi(Cell::new(0, 2)), 1.0);
+    let p = f.descend(Cell::new(0, 0)).unwrap();
+    assert_eq!(p.cells, [Cell::new(0, 0), Cell::new(0, 1), Cell::new(0, 2)]);
+    assert_eq!(p.length, 2.0);
+    assert_eq!(
+        f.ascent_step(Cell::new(0, 0)).unwrap(),
+        Some(Cell::new(0, 1))
+    );
+    assert_eq!(
+        f.ascent_step(Cell::new(0, 1)).unwrap(),
+        Some(Cell::new(0, 2))
+    );
+    assert_eq!(f.ascent_step(Cell::new(0, 2)).unwrap(), None);
 }

@@ -799,3 +799,141 @@ pub fn auto_linkage(grid: &Grid, tiling: &Tiling) -> Vec<PointSpec> {
     }
     out
 }
+
+/// The domain geometry worked out by hand on a 4×6 world of 2×3 maps
+/// (ids 0 1 / 2 3): each domain is 4×5, the map at local rows 1..=2 and
+/// columns 1..=3 with the halo around it; ring corners and cells outside
+/// the world are obstacles.
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The world, with one obstacle at global (2, 1): in map 2, and in the
+    /// bottom halo of map 0.
+    fn world_grid() -> Grid {
+        Grid::parse_text("......\n......\n.#....\n......\n").unwrap()
+    }
+
+    fn tiling() -> Tiling {
+        Tiling::new(4, 6, 2, 3).unwrap()
+    }
+
+    fn rows(g: &Grid) -> Vec<String> {
+        (0..g.rows())
+            .map(|r| {
+                (0..g.cols())
+                    .map(|c| if g.is_free(Cell::new(r, c)) { '.' } else { '#' })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn domain(map: u32) -> Domain {
+        let (origin, grid) = domain_grid(&tiling(), &world_grid(), MapId(map));
+        Domain {
+            map: MapId(map),
+            origin,
+            grid,
+            members: Vec::new(),
+            fields: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn domain_grids_are_the_map_and_its_halo_without_ring_corners() {
+        let expected: [[&str; 4]; 4] = [
+            // Map 0: the world's edge above and left; the free ring corner
+            // (3, 4) = global (2, 3) is excluded; (3, 2) = global (2, 1).
+            ["#####", "#....", "#....", "#.#.#"],
+            // Map 1: corner (3, 0) = global (2, 2) excluded.
+            ["#####", "....#", "....#", "#...#"],
+            // Map 2: corner (0, 4) = global (1, 3) excluded.
+            ["#...#", "#.#..", "#....", "#####"],
+            // Map 3: corner (0, 0) = global (1, 2) excluded.
+            ["#...#", "....#", "....#", "#####"],
+        ];
+        for (map, want) in expected.iter().enumerate() {
+            let (origin, grid) = domain_grid(&tiling(), &world_grid(), MapId(map as u32));
+            assert_eq!(origin, tiling().map_origin(MapId(map as u32)));
+            assert_eq!(rows(&grid), want, "map {map}");
+        }
+    }
+
+    #[test]
+    fn local_and_global_cells_are_shifted_by_the_halo() {
+        let d = domain(3); // origin (2, 3)
+        assert_eq!(d.origin, Cell::new(2, 3));
+        for (global, local) in [
+            (Cell::new(2, 3), Cell::new(1, 1)),
+            (Cell::new(1, 2), Cell::new(0, 0)),
+            (Cell::new(3, 5), Cell::new(2, 3)),
+            (Cell::new(2, 2), Cell::new(1, 0)),
+            (Cell::new(1, 6), Cell::new(0, 4)),
+            (Cell::new(4, 4), Cell::new(3, 2)),
+        ] {
+            assert_eq!(d.to_local(global), Some(local), "{global}");
+            assert_eq!(d.to_global(local), global, "{local}");
+        }
+        // Left of, above, below and right of the rectangle.
+        for global in [
+            Cell::new(2, 1),
+            Cell::new(0, 4),
+            Cell::new(5, 4),
+            Cell::new(3, 7),
+        ] {
+            assert_eq!(d.to_local(global), None, "{global}");
+        }
+        let d = domain(0); // origin (0, 0)
+        assert_eq!(d.to_local(Cell::new(0, 0)), Some(Cell::new(1, 1)));
+        assert_eq!(d.to_local(Cell::new(2, 3)), Some(Cell::new(3, 4)));
+        assert_eq!(d.to_local(Cell::new(3, 2)), None);
+        assert_eq!(d.to_local(Cell::new(1, 4)), None);
+        assert_eq!(d.to_global(Cell::new(1, 1)), Cell::new(0, 0));
+        assert_eq!(d.to_global(Cell::new(3, 4)), Cell::new(2, 3));
+    }
+
+    #[test]
+    fn members_and_their_fields_per_domain() {
+        let via = [
+            PointSpec::new("a", 0, 0),
+            PointSpec::new("b", 1, 2),
+            PointSpec::new("c", 3, 5),
+            PointSpec::new("d", 2, 3),
+            // On the obstacle's side: global (1, 1) is in map 0 and in the
+            // top halo of map 2.
+            PointSpec::new("e", 1, 1),
+        ];
+        let w = World::new(
+            &tiling(),
+            &tiling().split(&world_grid()).unwrap(),
+            &via,
+            &[],
+            &WorldConfig::PAPER,
+        )
+        .unwrap();
+        let members =
+            |m: u32| -> Vec<u32> { w.domain(MapId(m)).members.iter().map(|v| v.0).collect() };
+        assert_eq!(members(0), [0, 1, 4]);
+        assert_eq!(members(1), [1, 3]);
+        assert_eq!(members(2), [1, 3, 4]);
+        assert_eq!(members(3), [2, 3]);
+        // Each member's field has its own local cell as the goal.
+        let d2 = w.domain(MapId(2));
+        for (v, local) in [
+            (1, Cell::new(0, 3)),
+            (3, Cell::new(1, 4)),
+            (4, Cell::new(0, 2)),
+        ] {
+            let f = d2.field_of(ViaPointId(v)).unwrap();
+            assert_eq!(f.goals().cells(), [local], "member {v}");
+            assert_eq!(f.grid(), &d2.grid);
+        }
+        assert!(d2.field_of(ViaPointId(0)).is_none());
+        assert!(d2.field_of(ViaPointId(2)).is_none());
+        let d1 = w.domain(MapId(1));
+        assert_eq!(
+            d1.field_of(ViaPointId(3)).unwrap().goals().cells(),
+            [Cell::new(3, 1)]
+        );
+    }
+}
