@@ -25,6 +25,18 @@ impl std::fmt::Display for ItemKind {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum TopoError {
+    /// The world would take more memory than the limit allows.
+    #[error(
+        "the world is too large to build: {} maps, {} via-points, {} harmonic fields and up to {} controllers, estimated at {:.1} GB against a limit of {:.1} GB",
+        estimate.maps, estimate.via_points, estimate.fields, estimate.pairs,
+        estimate.bytes as f64 / 1e9, *limit as f64 / 1e9
+    )]
+    TooLarge {
+        /// The estimate.
+        estimate: crate::WorkEstimate,
+        /// The limit in bytes.
+        limit: u64,
+    },
     /// The number of map grids does not match the tiling.
     #[error("expected {expected} maps for a {down}×{across} layout, got {got}")]
     MapCount {

@@ -44,15 +44,18 @@
 #![deny(missing_docs)]
 
 mod error;
+mod limits;
 mod points;
 mod sim;
 mod visibility;
 mod world;
 
 pub use crate::error::{ItemKind, TopoError};
+pub use crate::limits::{WorkEstimate, WorkLimits, estimate_work};
 pub use crate::points::{PointList, PointSpec};
 pub use crate::sim::{ExecutionModel, Outcome, Simulator};
 pub use crate::visibility::{FeatureModel, line_of_sight};
 pub use crate::world::{
-    ActionId, Csr, Edge, Feature, FeatureId, ViaPoint, ViaPointId, World, WorldConfig, auto_linkage,
+    ActionId, Csr, Edge, Feature, FeatureId, ViaPoint, ViaPointId, World, WorldConfig,
+    auto_linkage, auto_linkage_avoiding,
 };

@@ -10,7 +10,7 @@ use sculpt_harmonic::{DirectSolver, Field, GridSymbolic, HarmonicError};
 
 use crate::points::valid_name;
 use crate::visibility::line_of_sight;
-use crate::{ItemKind, PointSpec, TopoError};
+use crate::{ItemKind, PointSpec, TopoError, WorkLimits};
 
 /// A via-point: a state of the learner. Indices follow the order the
 /// via-points were given in.
@@ -253,7 +253,14 @@ impl World {
             }
         }
         let grid = tiling.assemble(maps)?;
-        World::build(*tiling, grid, via_points, features, config)
+        World::build(
+            *tiling,
+            grid,
+            via_points,
+            features,
+            config,
+            &WorkLimits::DEFAULT,
+        )
     }
 
     /// Builds a world by splitting one large grid into maps of
@@ -272,8 +279,32 @@ impl World {
         config: &WorldConfig,
     ) -> Result<World, TopoError> {
         let tiling = Tiling::covering(grid.rows(), grid.cols(), map_rows, map_cols)?;
+        World::split_within(
+            &tiling,
+            grid,
+            via_points,
+            features,
+            config,
+            &WorkLimits::DEFAULT,
+        )
+    }
+
+    /// [`World::split`] by a given tiling, refusing a world whose estimated
+    /// work exceeds `limits` ([`crate::estimate_work`]) before building it.
+    /// [`World::new`] and [`World::split`] apply [`WorkLimits::DEFAULT`].
+    ///
+    /// # Errors
+    /// As [`World::new`], and [`TopoError::TooLarge`].
+    pub fn split_within(
+        tiling: &Tiling,
+        grid: &Grid,
+        via_points: &[PointSpec],
+        features: &[PointSpec],
+        config: &WorldConfig,
+        limits: &WorkLimits,
+    ) -> Result<World, TopoError> {
         let padded = tiling.pad(grid)?;
-        World::build(tiling, padded, via_points, features, config)
+        World::build(*tiling, padded, via_points, features, config, limits)
     }
 
     fn build(
@@ -282,6 +313,7 @@ impl World {
         via_specs: &[PointSpec],
         feature_specs: &[PointSpec],
         config: &WorldConfig,
+        limits: &WorkLimits,
     ) -> Result<World, TopoError> {
         if !(config.sensing_radius > 0.0 && config.sensing_radius.is_finite()) {
             return Err(TopoError::InvalidParameter {
@@ -292,6 +324,7 @@ impl World {
         }
         validate_points(&grid, ItemKind::ViaPoint, via_specs)?;
         validate_points(&grid, ItemKind::Feature, feature_specs)?;
+        crate::estimate_work(&tiling, via_specs).check(limits)?;
 
         let symbolic = Arc::new(
             GridSymbolic::new(tiling.map_rows() + 2, tiling.map_cols() + 2).map_err(|source| {
@@ -774,7 +807,19 @@ fn build_domain(
 /// one at the middle of each maximal run of facing free cell pairs along
 /// every shared border, on the upper/left map's side. Named
 /// `link-FIRST-SECOND-K` (map ids, then the run's index along the border).
+///
+/// Never two on one cell: a map's corner cell faces two borders, and two
+/// runs of length 1 can meet there. A run whose middle is taken gets its
+/// nearest free cell instead; a run with no cell left is skipped, since the
+/// via-point already on its cell lies in both maps' domains and links them.
 pub fn auto_linkage(grid: &Grid, tiling: &Tiling) -> Vec<PointSpec> {
+    auto_linkage_avoiding(grid, tiling, &[])
+}
+
+/// [`auto_linkage`], also keeping off the cells in `taken` (the user's own
+/// via-points).
+pub fn auto_linkage_avoiding(grid: &Grid, tiling: &Tiling, taken: &[Cell]) -> Vec<PointSpec> {
+    let mut used: std::collections::HashSet<Cell> = taken.iter().copied().collect();
     let mut out = Vec::new();
     for border in tiling.borders() {
         let mut runs: Vec<Vec<Cell>> = Vec::new();
@@ -790,11 +835,26 @@ pub fn auto_linkage(grid: &Grid, tiling: &Tiling) -> Vec<PointSpec> {
             runs.push(current);
         }
         for (k, run) in runs.iter().enumerate() {
-            let cell = run[(run.len() - 1) / 2];
-            out.push(PointSpec {
-                name: format!("link-{}-{}-{}", border.first.0, border.second.0, k),
-                cell,
+            let mid = (run.len() - 1) / 2;
+            // The middle first, then outwards, the lower index first.
+            let order = (0..2 * run.len()).map(|d| {
+                if d % 2 == 0 {
+                    mid + d.div_ceil(2)
+                } else {
+                    mid.wrapping_sub(d.div_ceil(2))
+                }
             });
+            if let Some(cell) = order
+                .filter(|&i| i < run.len())
+                .map(|i| run[i])
+                .find(|c| !used.contains(c))
+            {
+                used.insert(cell);
+                out.push(PointSpec {
+                    name: format!("link-{}-{}-{}", border.first.0, border.second.0, k),
+                    cell,
+                });
+            }
         }
     }
     out
