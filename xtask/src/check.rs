@@ -1,8 +1,9 @@
-//! `cargo xtask check`: every scenario under `scenarios/`.
+//! `cargo xtask check`: every scenario under `scenarios/`, each of which
+//! must have expectations.
 
 use std::path::PathBuf;
 
-use crate::run::replay_all;
+use crate::run::{Require, replay_all};
 use crate::{Failure, flags};
 
 impl flags::Check {
@@ -20,7 +21,7 @@ impl flags::Check {
                 dir.display()
             )));
         }
-        replay_all(&files, None)?;
+        replay_all(&files, None, Require::Expectations)?;
         crate::say!("{} scenarios checked", files.len());
         Ok(())
     }

@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use sculpt_scenario::json::ScenarioReport;
 use sculpt_scenario::{Replay, Scenario};
 
 use crate::{Failure, flags};
@@ -13,41 +14,108 @@ impl flags::Run {
                 "no scenario file given: cargo xtask run FILE..."
             )));
         }
-        replay_all(&self.files, self.json.as_deref())
+        replay_all(&self.files, self.json.as_deref(), Require::Nothing)
     }
 }
 
-/// Replays `files` in order, printing a summary per scenario; writes the
-/// JSON of all replays to `json` when given. Bad input stops at once (exit
-/// 2); failed expectations are all reported, then exit 1.
-pub(crate) fn replay_all(files: &[PathBuf], json: Option<&Path>) -> Result<(), Failure> {
-    let mut failed = Vec::new();
-    let mut out = Vec::new();
+/// What a command asks of every scenario beyond loading.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Require {
+    /// Nothing: a scenario without expectations runs, with a warning.
+    Nothing,
+    /// At least one expectation (`cargo xtask check`).
+    Expectations,
+}
+
+/// How one file went.
+enum Outcome {
+    /// Every expectation held (or there were none, and that was allowed).
+    Passed,
+    /// An expectation failed.
+    Failed(String),
+    /// The file could not be loaded or replayed.
+    Bad(anyhow::Error),
+}
+
+/// Replays `files` in order, printing a summary per scenario; a bad file is
+/// reported and the others still run. Writes the JSON of every replay that
+/// ran to `json` when given. The exit status is the worst of the files: 2
+/// for bad input, 1 for a failed expectation, 0 otherwise.
+pub(crate) fn replay_all(
+    files: &[PathBuf],
+    json: Option<&Path>,
+    require: Require,
+) -> Result<(), Failure> {
+    let mut outcomes = Vec::with_capacity(files.len());
+    let mut reports = Vec::new();
     for file in files {
-        let started = std::time::Instant::now();
-        let scenario = Scenario::load(file).map_err(Failure::input)?;
-        let replay = scenario.replay().map_err(Failure::input)?;
-        print_summary(&scenario, &replay, started.elapsed());
-        if !replay.passed() {
-            failed.push(scenario.name.clone());
-        }
-        if json.is_some() {
-            out.push(scenario.to_json(&replay));
-        }
+        outcomes.push(match replay_one(file, require) {
+            Ok((scenario, replay)) => {
+                if json.is_some() {
+                    reports.push(scenario.to_json(&replay));
+                }
+                if replay.passed() {
+                    Outcome::Passed
+                } else {
+                    Outcome::Failed(scenario.name.clone())
+                }
+            }
+            Err(e) => Outcome::Bad(e),
+        });
     }
     if let Some(path) = json {
-        let text = serde_json::to_string_pretty(&out).expect("JSON values serialise");
-        std::fs::write(path, text + "\n")
-            .map_err(|e| Failure::input(anyhow::anyhow!("cannot write {}: {e}", path.display())))?;
-        crate::say!("wrote {}", path.display());
+        write_json(path, &reports)?;
     }
-    if failed.is_empty() {
-        Ok(())
+    verdict(&outcomes)
+}
+
+fn replay_one(file: &Path, require: Require) -> Result<(Scenario, Replay), anyhow::Error> {
+    let started = std::time::Instant::now();
+    let scenario = Scenario::load(file)?;
+    if require == Require::Expectations {
+        scenario.require_expectations()?;
+    }
+    let replay = scenario.replay()?;
+    print_summary(&scenario, &replay, started.elapsed());
+    Ok((scenario, replay))
+}
+
+fn write_json(path: &Path, reports: &[ScenarioReport]) -> Result<(), Failure> {
+    let text = serde_json::to_string_pretty(reports)
+        .map_err(|e| Failure::input(anyhow::anyhow!("cannot serialise the reports: {e}")))?;
+    std::fs::write(path, text + "\n")
+        .map_err(|e| Failure::input(anyhow::anyhow!("cannot write {}: {e}", path.display())))?;
+    crate::say!("wrote {} ({} scenarios)", path.display(), reports.len());
+    Ok(())
+}
+
+/// The worst outcome, with every problem named.
+fn verdict(outcomes: &[Outcome]) -> Result<(), Failure> {
+    let bad: Vec<String> = outcomes
+        .iter()
+        .filter_map(|o| match o {
+            Outcome::Bad(e) => Some(format!("{e:#}")),
+            _ => None,
+        })
+        .collect();
+    let failed: Vec<&str> = outcomes
+        .iter()
+        .filter_map(|o| match o {
+            Outcome::Failed(name) => Some(name.as_str()),
+            _ => None,
+        })
+        .collect();
+    let mut problems = bad.clone();
+    if !failed.is_empty() {
+        problems.push(format!("expectations failed in: {}", failed.join(", ")));
+    }
+    let message = problems.join("\nerror: ");
+    if !bad.is_empty() {
+        Err(Failure::input(anyhow::anyhow!(message)))
+    } else if !failed.is_empty() {
+        Err(Failure::negative(anyhow::anyhow!(message)))
     } else {
-        Err(Failure::negative(anyhow::anyhow!(
-            "expectations failed in: {}",
-            failed.join(", ")
-        )))
+        Ok(())
     }
 }
 
@@ -63,17 +131,22 @@ fn print_summary(s: &Scenario, r: &Replay, elapsed: std::time::Duration) {
         elapsed.as_secs_f64()
     );
     for p in &r.phases {
-        let path: Vec<&str> = p.greedy_path.iter().map(|&v| s.state_name(v)).collect();
         crate::say!(
-            "  phase {:<8} sweeps {:>6}  path {}  ({:?})",
+            "  phase {:<8} sweeps {:>6}  path {}  ({})",
             p.label,
             p.sweeps,
-            path.join(" → "),
-            p.end
+            s.names(&p.greedy_path),
+            s.describe_end(p.end)
         );
     }
     for v in &r.verdicts {
         let mark = if v.passed { "ok  " } else { "FAIL" };
         crate::say!("  {mark} [{}] {}: {}", v.phase, v.check, v.seen);
+    }
+    if r.verdicts.is_empty() {
+        crate::say!(
+            "  WARNING: NOTHING WAS CHECKED: {} has no expectations (add expect: [...]; `cargo xtask check` refuses such a file)",
+            s.path.display()
+        );
     }
 }

@@ -1,120 +1,245 @@
-//! The crate's one error type: every problem with a scenario, located as
-//! `file:line:column`.
+//! The crate's one error type, and how errors find their place in a file.
 
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Component, Path, PathBuf};
 
-/// A scenario that cannot be loaded or replayed: where, what, and how to fix
-/// it. Displays as `file:line:column: message (hint: …)`.
+use sculpt_learn::LearnError;
+use sculpt_topo::TopoError;
+
+use crate::spans::Spans;
+
+/// A place in a file: `file:line:column`, 1-based, columns in characters.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ScenarioError {
-    /// The scenario file.
+pub struct Location {
+    /// The file (the scenario, or a file it names, such as a points list).
     pub file: PathBuf,
     /// 1-based line.
     pub line: usize,
-    /// 1-based column.
+    /// 1-based column, in characters.
     pub column: usize,
-    /// What is wrong.
-    pub message: String,
-    /// How to fix it (may be empty).
-    pub hint: String,
 }
 
-impl fmt::Display for ScenarioError {
+impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: {}",
-            self.file.display(),
-            self.line,
-            self.column,
-            self.message
-        )?;
-        if !self.hint.is_empty() {
-            write!(f, " (hint: {})", self.hint)?;
-        }
-        Ok(())
+        write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)
     }
 }
 
-impl std::error::Error for ScenarioError {}
+/// The cause behind a located error (a map file's loader, an I/O error).
+pub type Cause = Box<dyn std::error::Error + Send + Sync + 'static>;
 
-/// Locates errors in one scenario's text: semantic errors carry no span of
-/// their own, so they point at the first occurrence of the offending item
-/// (a quoted name, a key) in the file, or at its start.
-pub(crate) struct Locator<'a> {
-    pub file: &'a std::path::Path,
-    pub text: &'a str,
+/// Why a scenario cannot be loaded or replayed.
+///
+/// Errors with a place display as `file:line:column: message (hint: …)`;
+/// the cause, where there is one, is the [`std::error::Error::source`]
+/// (print the chain, as `anyhow`'s `{:#}` does, to see it). Run-time
+/// failures of the learner or the world belong to no place in the file and
+/// display as `file: …` with the failure as their source.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// No file at this path.
+    #[error("{}: no such scenario file (hint: paths are relative to the current folder)", file.display())]
+    Missing {
+        /// The path given.
+        file: PathBuf,
+    },
+    /// The path names a folder.
+    #[error("{}: is a folder, not a scenario file (hint: name a .ron file in it)", file.display())]
+    NotAFile {
+        /// The path given.
+        file: PathBuf,
+    },
+    /// The file exists but cannot be read (permissions, I/O).
+    #[error("{}: cannot read the scenario file", file.display())]
+    Read {
+        /// The path given.
+        file: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is not UTF-8 text.
+    #[error(
+        "{location}: not UTF-8 text (invalid byte at offset {offset}): is this a binary file? (hint: a scenario is a RON text file, `Scenario(...)`)"
+    )]
+    NotText {
+        /// Where the first invalid byte is.
+        location: Location,
+        /// Its byte offset.
+        offset: usize,
+    },
+    /// The text is not a scenario: RON syntax, an unknown or missing field,
+    /// a value of the wrong type or out of range.
+    #[error("{location}: {message}{}", hint_text(hint))]
+    Syntax {
+        /// Where the parser stopped.
+        location: Location,
+        /// What the parser expected, with the path of the value it was
+        /// reading.
+        message: String,
+        /// How to fix it (may be empty).
+        hint: String,
+    },
+    /// The scenario is well formed but says something invalid: an unknown
+    /// via-point, an action that is not applicable, a number out of range,
+    /// a map file that does not load.
+    #[error("{location}: {message}{}", hint_text(hint))]
+    Invalid {
+        /// The offending value.
+        location: Location,
+        /// What is wrong.
+        message: String,
+        /// How to fix it (may be empty).
+        hint: String,
+        /// The cause (a map loader's error, an I/O error), if any.
+        #[source]
+        source: Option<Cause>,
+    },
+    /// The learner failed while the scenario ran.
+    #[error("{}: learning failed", file.display())]
+    Learn {
+        /// The scenario file.
+        file: PathBuf,
+        /// The learner's error.
+        #[source]
+        source: Box<LearnError>,
+    },
+    /// The world (its solvers, controllers or simulator) failed.
+    #[error("{}: the world failed", file.display())]
+    World {
+        /// The scenario file.
+        file: PathBuf,
+        /// The world's error.
+        #[source]
+        source: Box<TopoError>,
+    },
 }
 
-impl Locator<'_> {
-    /// An error at 1-based `line:column`.
-    pub fn at(
+fn hint_text(hint: &str) -> String {
+    if hint.is_empty() {
+        String::new()
+    } else {
+        format!(" (hint: {hint})")
+    }
+}
+
+impl ScenarioError {
+    /// The place in a file this error points at, if it has one.
+    pub fn location(&self) -> Option<&Location> {
+        match self {
+            ScenarioError::NotText { location, .. }
+            | ScenarioError::Syntax { location, .. }
+            | ScenarioError::Invalid { location, .. } => Some(location),
+            _ => None,
+        }
+    }
+}
+
+/// `path` with `.` and `dir/..` removed (lexically), for messages:
+/// `crates/x/../../scenarios/a.ron` → `scenarios/a.ron`.
+pub(crate) fn normalise(path: &Path) -> PathBuf {
+    let mut out: Vec<Component<'_>> = Vec::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => match out.last() {
+                Some(Component::Normal(_)) => {
+                    out.pop();
+                }
+                Some(Component::RootDir | Component::Prefix(_)) => {}
+                _ => out.push(c),
+            },
+            c => out.push(c),
+        }
+    }
+    if out.is_empty() {
+        PathBuf::from(".")
+    } else {
+        out.iter().collect()
+    }
+}
+
+/// One scenario's text and the places of its values: makes located errors.
+pub(crate) struct Places<'a> {
+    /// The scenario file (normalised).
+    pub file: &'a Path,
+    /// Its values' places.
+    pub spans: &'a Spans,
+}
+
+impl Places<'_> {
+    /// The place of the value at `path` (see [`Spans::locate`]).
+    pub fn location(&self, path: &str) -> Location {
+        let (line, column) = self.spans.locate(path);
+        Location {
+            file: self.file.to_path_buf(),
+            line,
+            column,
+        }
+    }
+
+    /// An [`ScenarioError::Invalid`] at the value at `path`.
+    pub fn invalid(
         &self,
-        line: usize,
-        column: usize,
+        path: &str,
         message: impl Into<String>,
         hint: impl Into<String>,
     ) -> ScenarioError {
-        ScenarioError {
-            file: self.file.to_path_buf(),
-            line: line.max(1),
-            column: column.max(1),
+        ScenarioError::Invalid {
+            location: self.location(path),
             message: message.into(),
             hint: hint.into(),
+            source: None,
         }
     }
 
-    /// An error at the first occurrence of `needle` (e.g. `"hall-x"` with
-    /// its quotes, or `gamma:`), or at 1:1.
-    pub fn near(
+    /// An [`ScenarioError::Invalid`] at `path` with a cause.
+    pub fn caused(
         &self,
-        needle: &str,
+        path: &str,
         message: impl Into<String>,
-        hint: impl Into<String>,
+        source: impl Into<Cause>,
     ) -> ScenarioError {
-        let (line, column) = self.position_of(needle).unwrap_or((1, 1));
-        self.at(line, column, message, hint)
-    }
-
-    /// An error at the `n`-th (0-based) occurrence of `needle`, or at the
-    /// first, or at 1:1.
-    pub fn nth(
-        &self,
-        needle: &str,
-        n: usize,
-        message: impl Into<String>,
-        hint: impl Into<String>,
-    ) -> ScenarioError {
-        match self.text.match_indices(needle).nth(n) {
-            Some((offset, _)) => {
-                let (line, column) = line_column(self.text, offset);
-                self.at(line, column, message, hint)
-            }
-            None => self.near(needle, message, hint),
+        ScenarioError::Invalid {
+            location: self.location(path),
+            message: message.into(),
+            hint: String::new(),
+            source: Some(source.into()),
         }
     }
 
-    /// An error at a quoted name `"name"`.
-    pub fn name(
-        &self,
-        name: &str,
-        message: impl Into<String>,
-        hint: impl Into<String>,
-    ) -> ScenarioError {
-        self.near(&format!("\"{name}\""), message, hint)
+    /// A run-time failure of the learner.
+    pub fn learn(&self, source: LearnError) -> ScenarioError {
+        ScenarioError::Learn {
+            file: self.file.to_path_buf(),
+            source: Box::new(source),
+        }
     }
 
-    fn position_of(&self, needle: &str) -> Option<(usize, usize)> {
-        let offset = self.text.find(needle)?;
-        Some(line_column(self.text, offset))
+    /// A run-time failure of the world.
+    pub fn world(&self, source: TopoError) -> ScenarioError {
+        ScenarioError::World {
+            file: self.file.to_path_buf(),
+            source: Box::new(source),
+        }
     }
 }
 
-/// 1-based line and column (in characters) of byte `offset` in `text`.
-pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_are_normalised_lexically() {
+        for (given, want) in [
+            ("crates/x/../../scenarios/a.ron", "scenarios/a.ron"),
+            ("./a/./b.ron", "a/b.ron"),
+            ("../a.ron", "../a.ron"),
+            ("/r/../a.ron", "/a.ron"),
+            ("a/..", "."),
+        ] {
+            assert_eq!(normalise(Path::new(given)), PathBuf::from(want), "{given}");
+        }
+    }
 }

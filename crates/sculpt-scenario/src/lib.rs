@@ -20,13 +20,15 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+mod build;
 mod dto;
 mod error;
-mod json;
+pub mod json;
 mod replay;
 mod scenario;
+mod spans;
 
-pub use crate::error::ScenarioError;
+pub use crate::error::{Cause, Location, ScenarioError};
 
 /// The README's code examples, compiled as doctests.
 #[cfg(doctest)]

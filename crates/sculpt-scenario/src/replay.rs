@@ -1,13 +1,13 @@
 //! Replaying a scenario and checking its expectations.
 
-use sculpt_advice::{Advice, PairId, StateId};
+use sculpt_advice::{Advice, AdviceError, PairId, StateId};
 use sculpt_learn::{
-    Counts, HistoryRow, PathEnd, Probabilities, TaskLearner, estimate_probabilities, explore,
-    model_probabilities,
+    Counts, HistoryRow, LearnError, PathEnd, Probabilities, TaskLearner, estimate_probabilities,
+    explore, model_probabilities,
 };
 use sculpt_topo::Simulator;
 
-use crate::error::Locator;
+use crate::error::Places;
 use crate::{Check, ProbabilitySource, Scenario, ScenarioError, Step};
 
 /// One state-action pair of a phase's converged tables.
@@ -38,13 +38,15 @@ pub struct Phase {
     pub label: String,
     /// Whether the reward model keeps user rewards within the bounds.
     pub bounded: bool,
-    /// The advice given so far, as text.
-    pub advice: Vec<String>,
+    /// The advice given so far, in order.
+    pub advice: Vec<Advice>,
     /// Sweeps run so far (all phases).
     pub sweeps: usize,
     /// Whether the step's run met the tolerance (exploration: its last
     /// convergence run).
     pub converged: bool,
+    /// The goals at this phase (a feature target's, once seen).
+    pub goals: Vec<StateId>,
     /// The greedy path from the start.
     pub greedy_path: Vec<StateId>,
     /// How it ended.
@@ -125,10 +127,56 @@ impl Scenario {
         }
     }
 
-    fn locator(&self) -> Locator<'_> {
-        Locator {
+    pub(crate) fn places(&self) -> Places<'_> {
+        Places {
             file: &self.path,
-            text: &self.text,
+            spans: &self.spans,
+        }
+    }
+
+    /// Refuses a scenario that checks nothing: one without expectations
+    /// would "pass" whatever it learns. `cargo xtask check` requires it of
+    /// every bundled scenario.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] at the `expect` list (or the scenario).
+    pub fn require_expectations(&self) -> Result<(), ScenarioError> {
+        if self.expect.is_empty() {
+            return Err(self.places().invalid(
+                "expect",
+                "the scenario has no expectations: a replay would check nothing",
+                "add expect: [(\"PHASE\", ReachesTarget), ...] naming a Converge or Explore label",
+            ));
+        }
+        Ok(())
+    }
+
+    /// A piece of advice the learner refused, in the file's words, at the
+    /// timeline step `index` that gave it.
+    fn advice_error(&self, index: usize, e: LearnError) -> ScenarioError {
+        let name = |s: u32| self.state_name(StateId(s)).to_string();
+        let at = format!("timeline[{index}]");
+        let places = self.places();
+        match e {
+            LearnError::Advice(AdviceError::NoPath { from, to }) => places.invalid(
+                &at,
+                format!(
+                    "via-point {} cannot be reached from {}: there is no path to recommend",
+                    name(to),
+                    name(from)
+                ),
+                "advise a via-point the agent can reach from where it is (StateFrom names where that is)",
+            ),
+            LearnError::Advice(AdviceError::NotApplicable { state, target }) => places.invalid(
+                &at,
+                format!(
+                    "action a^{} is not applicable at via-point {}",
+                    name(target),
+                    name(state)
+                ),
+                "",
+            ),
+            e => places.learn(e),
         }
     }
 
@@ -139,17 +187,17 @@ impl Scenario {
             Some(p) => Ok(p),
             None => {
                 estimate_probabilities(&self.world, &self.graph, &self.execution, 400, self.seed)
-                    .map_err(|e| self.locator().near("probabilities:", e.to_string(), ""))
+                    .map_err(|e| self.places().learn(e))
             }
         }
     }
 
     /// Replays the timeline and checks the expectations.
     pub fn replay(&self) -> Result<Replay, ScenarioError> {
-        let loc = self.locator();
-        let fail = |e: sculpt_learn::LearnError| loc.at(1, 1, e.to_string(), "");
+        let places = self.places();
+        let fail = |e: LearnError| places.learn(e);
         let mut learner = self.learner().map_err(fail)?;
-        let mut advice_text = Vec::new();
+        let mut given = Vec::new();
         let mut phases = Vec::new();
         // Where P comes from: fixed, or the simulator's counts so far.
         let known = match self.probabilities {
@@ -161,14 +209,14 @@ impl Scenario {
             ProbabilitySource::Known => ((1.0, 1.0), sculpt_learn::ExploreParams::DEFAULT),
         };
         let mut sim = Simulator::new(&self.world, self.execution.clone(), self.seed)
-            .map_err(|e| loc.near("probabilities:", e.to_string(), ""))?;
+            .map_err(|e| places.world(e))?;
         let mut counts = Counts::new(&self.graph, prior.0, prior.1).map_err(fail)?;
         let current = |counts: &Counts| {
             known
                 .clone()
                 .unwrap_or_else(|| counts.probabilities(&self.graph))
         };
-        for step in &self.timeline {
+        for (index, step) in self.timeline.iter().enumerate() {
             match step {
                 Step::Converge(label) | Step::Explore(_, label) => {
                     if let Step::Explore(episodes, _) = step {
@@ -176,15 +224,8 @@ impl Scenario {
                             episodes: *episodes,
                             ..schedule
                         };
-                        explore(
-                            &mut learner,
-                            &mut sim,
-                            &mut counts,
-                            self.target,
-                            &params,
-                            None,
-                        )
-                        .map_err(fail)?;
+                        let (l, sim, counts) = (&mut learner, &mut sim, &mut counts);
+                        explore(l, sim, counts, self.target, &params, None).map_err(fail)?;
                     }
                     let p = current(&counts);
                     let report = learner.run(&p).map_err(fail)?;
@@ -192,7 +233,7 @@ impl Scenario {
                         label,
                         &learner,
                         &p,
-                        &advice_text,
+                        &given,
                         report.converged,
                         counts.executions(),
                     ));
@@ -204,27 +245,15 @@ impl Scenario {
                     }
                 }
                 Step::Advise(a) => {
-                    learner.advise(a, &current(&counts)).map_err(|e| {
-                        loc.nth(
-                            "Advise(",
-                            advice_text.len(),
-                            e.to_string(),
-                            "advise a state the agent can reach",
-                        )
-                    })?;
-                    advice_text.push(self.describe(a));
+                    learner
+                        .advise(a, &current(&counts))
+                        .map_err(|e| self.advice_error(index, e))?;
+                    given.push(*a);
                 }
             }
         }
         let history = learner.history().to_vec();
-        let mut verdicts = Vec::new();
-        for e in &self.expect {
-            let phase = phases
-                .iter()
-                .find(|p| p.label == e.phase)
-                .expect("labels were checked at load");
-            verdicts.push(self.check(phase, &e.check)?);
-        }
+        let verdicts = self.verdicts(&phases)?;
         Ok(Replay {
             phases,
             history,
@@ -232,12 +261,25 @@ impl Scenario {
         })
     }
 
+    fn verdicts(&self, phases: &[Phase]) -> Result<Vec<Verdict>, ScenarioError> {
+        self.expect
+            .iter()
+            .map(|e| {
+                let phase = phases
+                    .iter()
+                    .find(|p| p.label == e.phase)
+                    .expect("labels were checked at load");
+                self.check(phase, &e.check)
+            })
+            .collect()
+    }
+
     fn snapshot(
         &self,
         label: &str,
         l: &TaskLearner<'_>,
         p: &Probabilities,
-        advice: &[String],
+        advice: &[Advice],
         converged: bool,
         executions: u64,
     ) -> Phase {
@@ -263,6 +305,7 @@ impl Scenario {
             advice: advice.to_vec(),
             sweeps: l.sweeps(),
             converged,
+            goals: l.task().goals.clone(),
             greedy_path: path.states,
             end: path.end,
             looping_from: (0..self.graph.states() as u32)
@@ -272,6 +315,16 @@ impl Scenario {
                 .collect(),
             executions,
             pairs,
+        }
+    }
+
+    /// How a greedy path ends, in words: `reaches the target`, `loops back
+    /// to NAME`, `stops at a dead end`.
+    pub fn describe_end(&self, end: PathEnd) -> String {
+        match end {
+            PathEnd::Goal => "reaches the target".to_string(),
+            PathEnd::Loop(s) => format!("loops back to {}", self.state_name(s)),
+            PathEnd::DeadEnd => "stops at a dead end".to_string(),
         }
     }
 
@@ -286,11 +339,7 @@ impl Scenario {
 
     fn check(&self, phase: &Phase, check: &Check) -> Result<Verdict, ScenarioError> {
         let path = self.names(&phase.greedy_path);
-        let end = match phase.end {
-            PathEnd::Goal => "reaches the target".to_string(),
-            PathEnd::Loop(s) => format!("loops back to {}", self.state_name(s)),
-            PathEnd::DeadEnd => "stops at a dead end".to_string(),
-        };
+        let end = self.describe_end(phase.end);
         let (text, passed, seen) = match check {
             Check::GreedyPath(want) => (
                 format!("greedy path {}", self.names(want)),
@@ -322,59 +371,8 @@ impl Scenario {
                 phase.converged,
                 format!("{} sweeps", phase.sweeps),
             ),
-            Check::WithinBounds => {
-                let bad: Vec<String> = phase
-                    .pairs
-                    .iter()
-                    .filter(|r| {
-                        // A residue below NOISE is convergence error of the
-                        // smoothing, not a reward.
-                        const NOISE: f64 = 1e-9;
-                        let (lower, upper) = r.bounds;
-                        (r.user_reward > NOISE && r.user_reward >= upper)
-                            || (r.user_reward < -NOISE && r.user_reward <= lower)
-                            || r.user_reward > upper.max(0.0) + NOISE
-                    })
-                    .map(|r| {
-                        format!(
-                            "({}, a^{}): r_v {:.4} outside ({:.4}, {:.4})",
-                            self.state_name(r.from),
-                            self.state_name(r.to),
-                            r.user_reward,
-                            r.bounds.0,
-                            r.bounds.1
-                        )
-                    })
-                    .collect();
-                let seen = if bad.is_empty() {
-                    "every user reward within its bounds".into()
-                } else {
-                    bad.join("; ")
-                };
-                (
-                    "user rewards within the bounds".into(),
-                    bad.is_empty(),
-                    seen,
-                )
-            }
-            Check::LoopFree => {
-                // From every state with V > 0, the greedy path repeats no state.
-                let looping: Vec<&str> = phase
-                    .looping_from
-                    .iter()
-                    .map(|&s| self.state_name(s))
-                    .collect();
-                let seen = if looping.is_empty() {
-                    "no loop".into()
-                } else {
-                    format!("loops from {}", looping.join(", "))
-                };
-                (
-                    "loop-free from every state with V > 0".into(),
-                    looping.is_empty(),
-                    seen,
-                )
-            }
+            Check::WithinBounds => self.within_bounds(phase),
+            Check::LoopFree => self.loop_free(phase),
             Check::SpeedupAtLeast(x) => {
                 let (plain, advised) = self.speedup()?;
                 let (plain, advised) = (plain.to_criterion, advised.to_criterion);
@@ -392,6 +390,63 @@ impl Scenario {
             passed,
             seen,
         })
+    }
+
+    /// `WithinBounds`: (the check, whether it held, what was seen).
+    fn within_bounds(&self, phase: &Phase) -> (String, bool, String) {
+        let bad: Vec<String> = phase
+            .pairs
+            .iter()
+            .filter(|r| {
+                // A residue below NOISE is convergence error of the
+                // smoothing, not a reward.
+                const NOISE: f64 = 1e-9;
+                let (lower, upper) = r.bounds;
+                (r.user_reward > NOISE && r.user_reward >= upper)
+                    || (r.user_reward < -NOISE && r.user_reward <= lower)
+                    || r.user_reward > upper.max(0.0) + NOISE
+            })
+            .map(|r| {
+                format!(
+                    "({}, a^{}): r_v {:.4} outside ({:.4}, {:.4})",
+                    self.state_name(r.from),
+                    self.state_name(r.to),
+                    r.user_reward,
+                    r.bounds.0,
+                    r.bounds.1
+                )
+            })
+            .collect();
+        let seen = if bad.is_empty() {
+            "every user reward within its bounds".into()
+        } else {
+            bad.join("; ")
+        };
+        (
+            "user rewards within the bounds".into(),
+            bad.is_empty(),
+            seen,
+        )
+    }
+
+    /// `LoopFree`: (the check, whether it held, what was seen).
+    fn loop_free(&self, phase: &Phase) -> (String, bool, String) {
+        // From every state with V > 0, the greedy path repeats no state.
+        let looping: Vec<&str> = phase
+            .looping_from
+            .iter()
+            .map(|&s| self.state_name(s))
+            .collect();
+        let seen = if looping.is_empty() {
+            "no loop".into()
+        } else {
+            format!("loops from {}", looping.join(", "))
+        };
+        (
+            "loop-free from every state with V > 0".into(),
+            looping.is_empty(),
+            seen,
+        )
     }
 
     /// A fresh learner of this scenario's task, parameters and reward model:
@@ -413,14 +468,13 @@ impl Scenario {
     pub fn speedup(
         &self,
     ) -> Result<(sculpt_learn::SweepsToValue, sculpt_learn::SweepsToValue), ScenarioError> {
-        let loc = self.locator();
-        let fail = |e: sculpt_learn::LearnError| loc.at(1, 1, e.to_string(), "");
+        let places = self.places();
         let p = match self.probabilities {
             ProbabilitySource::Known => self.known_probabilities()?,
             ProbabilitySource::Learnt { .. } => {
-                return Err(loc.near(
-                    "SpeedupAtLeast",
-                    "SpeedupAtLeast needs known P",
+                return Err(places.invalid(
+                    "learning.probabilities",
+                    "the speed-up is measured in sweeps with P known, but the scenario learns P",
                     "use probabilities: Known(...)",
                 ));
             }
@@ -433,6 +487,7 @@ impl Scenario {
                 _ => None,
             })
             .collect();
-        sculpt_learn::advice_speedup(&|| self.learner(), &advice, &p, 0.01).map_err(fail)
+        sculpt_learn::advice_speedup(&|| self.learner(), &advice, &p, 0.01)
+            .map_err(|e| places.learn(e))
     }
 }

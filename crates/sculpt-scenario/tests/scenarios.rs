@@ -1,5 +1,7 @@
-//! Data-driven: every scenario under `scenarios/` loads, replays, and meets
-//! its expectations; bad scenarios fail with located, useful errors.
+//! Data-driven: every scenario under `scenarios/` loads, replays, meets its
+//! expectations, and its JSON report meets the committed JSON Schema
+//! (`docs/json-schema.json`), which is what the code generates. Errors are
+//! tested in `errors.rs`.
 
 use std::path::{Path, PathBuf};
 
@@ -9,8 +11,31 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+fn committed_schema() -> serde_json::Value {
+    let text = std::fs::read_to_string(root().join("docs/json-schema.json"))
+        .expect("docs/json-schema.json is committed");
+    serde_json::from_str(&text).expect("the committed schema is JSON")
+}
+
+/// The committed schema is the generated one. To regenerate it:
+/// `SCULPT_BLESS=1 cargo test -p sculpt-scenario --test scenarios`.
 #[test]
-fn every_bundled_scenario_holds() {
+fn the_committed_schema_is_fresh() {
+    let generated = sculpt_scenario::json::json_schema();
+    let path = root().join("docs/json-schema.json");
+    if std::env::var_os("SCULPT_BLESS").is_some() {
+        let text = serde_json::to_string_pretty(&generated).unwrap() + "\n";
+        std::fs::write(&path, text).unwrap();
+    }
+    assert!(
+        committed_schema() == generated,
+        "docs/json-schema.json is stale: regenerate it with \
+         SCULPT_BLESS=1 cargo test -p sculpt-scenario --test scenarios"
+    );
+}
+
+#[test]
+fn every_bundled_scenario_holds_and_its_json_meets_the_schema() {
     let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("scenarios"))
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -18,166 +43,64 @@ fn every_bundled_scenario_holds() {
         .collect();
     files.sort();
     assert!(files.len() >= 8, "{files:?}");
+    let validator = jsonschema::validator_for(&committed_schema()).expect("a valid schema");
+    let mut reports = Vec::new();
     for file in files {
         let scenario = Scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        scenario.require_expectations().unwrap();
         let replay = scenario.replay().unwrap_or_else(|e| panic!("{e}"));
         let failed: Vec<_> = replay.verdicts.iter().filter(|v| !v.passed).collect();
         assert!(failed.is_empty(), "{}: {failed:?}", file.display());
-        assert!(
-            !replay.verdicts.is_empty(),
-            "{} checks nothing",
-            file.display()
-        );
+        reports.push(scenario.to_json(&replay));
     }
-}
-
-/// Writes `text` as a scenario beside the bundled ones (so relative map
-/// paths resolve) and loads it.
-fn load(name: &str, text: &[u8]) -> String {
-    let dir = root().join("target").join("scenario-tests");
-    std::fs::create_dir_all(&dir).unwrap();
-    // Relative paths in the text are written from `scenarios/`.
-    let file = dir.join(name);
-    std::fs::write(&file, text).unwrap();
-    match Scenario::load(&file) {
-        Ok(_) => panic!("{name} should not load"),
-        Err(e) => e.to_string(),
-    }
-}
-
-const GOOD: &str = r#"Scenario(
-    name: "t",
-    world: Maps(
-        layout: (2, 2),
-        maps: ["../../scenarios/worlds/paper/map-0.txt", "../../scenarios/worlds/paper/map-1.txt", "../../scenarios/worlds/paper/map-2.txt", "../../scenarios/worlds/paper/map-3.txt"],
-        points: Some("../../scenarios/worlds/paper/points.txt"),
-    ),
-    task: Task(start: "start", target: ViaPoint("target")),
-    learning: Learning(gamma: 0.9, probabilities: Known(Deterministic)),
-    timeline: [Converge("a"), Advise(Pair("start", "hall-w")), Converge("b")],
-    expect: [("b", ReachesTarget)],
-)
-"#;
-
-#[test]
-fn the_template_is_good() {
-    let dir = root().join("target").join("scenario-tests");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("good.ron");
-    std::fs::write(&file, GOOD).unwrap();
-    let s = Scenario::load(&file).unwrap();
-    assert!(s.replay().unwrap().passed());
-}
-
-#[test]
-fn errors_are_located_and_explained() {
-    let cases: Vec<(&str, String, &str)> = vec![
-        (
-            "empty.ron",
-            String::new(),
-            "empty.ron:1:1: empty scenario file",
-        ),
-        (
-            "truncated.ron",
-            GOOD[..GOOD.len() / 2].to_string(),
-            "truncated.ron:",
-        ),
-        (
-            "unknown-via.ron",
-            GOOD.replace("\"hall-w\")", "\"hall-x\")"),
-            "unknown-via.ron:10:52: unknown via-point \"hall-x\", did you mean \"hall-n\" or \"hall-w\" or \"hall-e\"?",
-        ),
-        (
-            "not-applicable.ron",
-            GOOD.replace("Pair(\"start\", \"hall-w\")", "Pair(\"start\", \"target\")"),
-            "action a^target is not applicable at via-point start",
-        ),
-        (
-            "gamma.ron",
-            GOOD.replace("gamma: 0.9", "gamma: 1.5"),
-            "gamma.ron:9:24: invalid parameter gamma = 1.5",
-        ),
-        (
-            "nan.ron",
-            GOOD.replace("gamma: 0.9", "gamma: NaN"),
-            "invalid parameter gamma = NaN",
-        ),
-        (
-            "prob.ron",
-            GOOD.replace("Known(Deterministic)", "Known(LengthDecay(per_cell: 1.5))"),
-            "invalid parameter per_cell = 1.5",
-        ),
-        (
-            "map.ron",
-            GOOD.replace("map-3.txt", "map-9.txt"),
-            "map file does not load",
-        ),
-        (
-            "field.ron",
-            GOOD.replace("name: \"t\",", "name: \"t\", colour: 3,"),
-            "field.ron:2:",
-        ),
-        (
-            "phase.ron",
-            GOOD.replace("(\"b\", ReachesTarget)", "(\"z\", ReachesTarget)"),
-            "no phase \"z\" in the timeline",
-        ),
-        (
-            "twice.ron",
-            GOOD.replace("Converge(\"b\")", "Converge(\"a\")")
-                .replace("(\"b\", Reaches", "(\"a\", Reaches"),
-            "phase label \"a\" is used twice",
-        ),
-        (
-            "nothing.ron",
-            GOOD.replace("ViaPoint(\"target\")", "Nothing"),
-            "ReachesTarget, but the task has no target",
-        ),
-        (
-            "layout.ron",
-            GOOD.replace("layout: (2, 2)", "layout: (18446744073709551615, 2)"),
-            "layout.ron:4:9: the layout is too large",
-        ),
-        (
-            "shared.ron",
-            GOOD.replace(
-                "points: Some(",
-                "via_points: [(\"twin\", 8, 10)], points: Some(",
-            ),
-            "via-points \"start\" and \"twin\" are both at (8, 10)",
-        ),
-        (
-            "advise-at.ron",
-            GOOD.replace(
-                "Advise(Pair(\"start\", \"hall-w\"))",
-                "Advise(Pair(\"start\", \"target\"))",
-            ),
-            "advise-at.ron:10:31: action a^target",
-        ),
-    ];
-    for (name, text, expected) in cases {
-        let msg = load(name, text.as_bytes());
-        assert!(
-            msg.contains(expected),
-            "{name}: {msg:?} should contain {expected:?}"
-        );
-        assert!(
-            msg.contains(name),
-            "{name}: the error names the file: {msg}"
-        );
-    }
-    let binary = load("binary.ron", &[0x53, 0x63, 0xff, 0xfe, 0x00, 0x01]);
+    let doc = serde_json::to_value(&reports).unwrap();
+    let errors: Vec<String> = validator
+        .iter_errors(&doc)
+        .take(5)
+        .map(|e| format!("{} at {}", e, e.instance_path()))
+        .collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+    let mut debug_text = doc.clone();
+    debug_text[0]["phases"][0]["end"] = serde_json::json!("Loop(StateId(1))");
     assert!(
-        binary.contains("binary.ron:1:3: not UTF-8 text"),
-        "{binary}"
+        !validator.is_valid(&debug_text),
+        "the schema refuses Debug text"
     );
-    let missing = Scenario::load(root().join("scenarios/does-not-exist.ron"))
-        .unwrap_err()
-        .to_string();
-    assert!(
-        missing.contains("does-not-exist.ron:1:1: cannot read the scenario"),
-        "{missing}"
+    // Ends are data, via-points are names.
+    let by_name = |n: &str| {
+        doc.as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["scenario"] == n)
+            .unwrap()
+    };
+    let naive = &by_name("naive-loop")["phases"][2];
+    assert_eq!(
+        naive["end"],
+        serde_json::json!({"kind": "loop", "at": "start"})
     );
+    assert_eq!(
+        by_name("paper")["phases"][0]["end"],
+        serde_json::json!({"kind": "goal"})
+    );
+    let feature = &by_name("feature-target")["target"];
+    assert_eq!(
+        *feature,
+        serde_json::json!({"kind": "feature", "name": "poster", "via_points": ["target"]})
+    );
+    let patrol = &by_name("patrol")["target"];
+    assert_eq!(
+        *patrol,
+        serde_json::json!({"kind": "nothing", "name": null, "via_points": []})
+    );
+    let pair = &by_name("paper")["phases"][0]["pairs"][0];
+    let cells = pair["cells"].as_array().unwrap();
+    assert_eq!(
+        cells[0],
+        serde_json::json!([8, 10]),
+        "from the start's cell"
+    );
+    assert!(pair["length"].as_f64().unwrap() >= (cells.len() - 1) as f64);
 }
 
 /// The commented example of `docs/scenarios.md` is a valid scenario that

@@ -1,0 +1,389 @@
+//! The world section: maps, via-points and features, each error at the
+//! declaration it is about.
+
+use std::path::{Path, PathBuf};
+
+use sculpt_grid::{Grid, LoadOptions, Tiling, UnknownAs, load_map};
+use sculpt_topo::{ItemKind, PointList, PointSpec, TopoError, World, WorldConfig, auto_linkage};
+
+use crate::ScenarioError;
+use crate::dto::{PointDto, WorldDto};
+use crate::error::{Location, Places, normalise};
+
+/// The largest map side a scenario may ask for: one harmonic factorization
+/// per map, so maps far larger than the paper's 50×50 are slow and memory
+/// hungry.
+const MAX_MAP_SIDE: usize = 1000;
+
+/// Where a via-point or feature was declared.
+#[derive(Clone, Debug)]
+enum Origin {
+    /// A line of the points file (1-based line and column of the name).
+    PointsFile(Location),
+    /// An inline list entry, by its path in the scenario.
+    Inline(String),
+    /// Placed by `auto_linkage`.
+    Linkage,
+}
+
+#[derive(Clone, Debug)]
+struct Decl {
+    kind: ItemKind,
+    name: String,
+    cell: (usize, usize),
+    origin: Origin,
+}
+
+/// The points of a world with where each was declared, in the order the
+/// world receives them.
+#[derive(Default)]
+struct Declared {
+    list: PointList,
+    decls: Vec<Decl>,
+}
+
+impl Declared {
+    fn push(&mut self, kind: ItemKind, spec: PointSpec, origin: Origin) {
+        self.decls.push(Decl {
+            kind,
+            name: spec.name.clone(),
+            cell: (spec.cell.row, spec.cell.col),
+            origin,
+        });
+        match kind {
+            ItemKind::ViaPoint => self.list.via_points.push(spec),
+            _ => self.list.features.push(spec),
+        }
+    }
+
+    fn of(&self, kind: ItemKind, name: &str) -> impl Iterator<Item = &Decl> {
+        let name = name.to_string();
+        self.decls
+            .iter()
+            .filter(move |d| d.kind == kind && d.name == name)
+    }
+}
+
+/// The folder a scenario's relative file names start from.
+pub(super) fn dir_of(path: &Path) -> PathBuf {
+    path.parent()
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+}
+
+/// Builds the world of `dto`.
+pub(super) fn build_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioError> {
+    match dto {
+        WorldDto::Maps { .. } => maps_world(dto, places),
+        WorldDto::Split { .. } => split_world(dto, places),
+    }
+}
+
+fn maps_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioError> {
+    let WorldDto::Maps {
+        layout,
+        maps,
+        points,
+        via_points,
+        features,
+        sensing_radius,
+    } = dto
+    else {
+        unreachable!("called on Maps only");
+    };
+    let dir = dir_of(places.file);
+    super::finite(
+        places,
+        "world.sensing_radius",
+        "sensing_radius",
+        *sensing_radius,
+    )?;
+    let grids = maps
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            load_grid(
+                places,
+                &dir,
+                m,
+                &format!("world.maps[{i}]"),
+                &LoadOptions::default(),
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let first = grids.first().ok_or_else(|| {
+        places.invalid(
+            "world.maps",
+            "no map files",
+            "list the maps row-major, one per layout position",
+        )
+    })?;
+    let (rows, cols) = (first.rows(), first.cols());
+    let layout_error = |message: String| {
+        places.invalid(
+            "world.layout",
+            message,
+            "layout is (maps down, maps across)",
+        )
+    };
+    let total = layout
+        .0
+        .checked_mul(rows)
+        .zip(layout.1.checked_mul(cols))
+        .ok_or_else(|| {
+            layout_error(format!(
+                "the layout {layout:?} of {rows}×{cols} maps is too large"
+            ))
+        })?;
+    let tiling =
+        Tiling::new(total.0, total.1, rows, cols).map_err(|e| layout_error(e.to_string()))?;
+    let declared = declare(places, &dir, points, via_points, features)?;
+    let config = WorldConfig {
+        sensing_radius: *sensing_radius,
+    };
+    World::new(
+        &tiling,
+        &grids,
+        &declared.list.via_points,
+        &declared.list.features,
+        &config,
+    )
+    .map_err(|e| world_error(places, &declared, e))
+}
+
+fn split_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioError> {
+    let WorldDto::Split {
+        map,
+        map_size,
+        auto_linkage: auto,
+        points,
+        via_points,
+        features,
+        sensing_radius,
+        unknown_as_free,
+    } = dto
+    else {
+        unreachable!("called on Split only");
+    };
+    let dir = dir_of(places.file);
+    super::finite(
+        places,
+        "world.sensing_radius",
+        "sensing_radius",
+        *sensing_radius,
+    )?;
+    for (side, value) in [("rows", map_size.0), ("columns", map_size.1)] {
+        if !(1..=MAX_MAP_SIDE).contains(&value) {
+            return Err(places.invalid(
+                "world.map_size",
+                format!("map_size {map_size:?}: {side} must be 1 to {MAX_MAP_SIDE} cells"),
+                "map_size is (rows, columns) of each map; the paper's maps are (50, 50)",
+            ));
+        }
+    }
+    let options = LoadOptions {
+        unknown_as: if *unknown_as_free {
+            UnknownAs::Free
+        } else {
+            UnknownAs::Obstacle
+        },
+        ..LoadOptions::default()
+    };
+    let grid = load_grid(places, &dir, map, "world.map", &options)?;
+    let mut declared = declare(places, &dir, points, via_points, features)?;
+    if *auto {
+        let tiling = Tiling::covering(grid.rows(), grid.cols(), map_size.0, map_size.1)
+            .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
+        let padded = tiling
+            .pad(&grid)
+            .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
+        for spec in auto_linkage(&padded, &tiling) {
+            declared.push(ItemKind::ViaPoint, spec, Origin::Linkage);
+        }
+    }
+    let config = WorldConfig {
+        sensing_radius: *sensing_radius,
+    };
+    let (vias, feats) = (&declared.list.via_points, &declared.list.features);
+    World::split(&grid, map_size.0, map_size.1, vias, feats, &config)
+        .map_err(|e| world_error(places, &declared, e))
+}
+
+fn load_grid(
+    places: &Places<'_>,
+    dir: &Path,
+    name: &str,
+    path: &str,
+    options: &LoadOptions,
+) -> Result<Grid, ScenarioError> {
+    let file = normalise(&dir.join(name));
+    load_map(&file, options).map(|m| m.grid).map_err(|e| {
+        places.caused(
+            path,
+            format!("map file {} does not load", file.display()),
+            e,
+        )
+    })
+}
+
+/// The points file, then the inline via-points and features, each with
+/// where it was declared.
+fn declare(
+    places: &Places<'_>,
+    dir: &Path,
+    file: &Option<String>,
+    via_points: &[PointDto],
+    features: &[PointDto],
+) -> Result<Declared, ScenarioError> {
+    let mut declared = Declared::default();
+    if let Some(name) = file {
+        read_points_file(places, &normalise(&dir.join(name)), &mut declared)?;
+    }
+    for (list, kind, key) in [
+        (via_points, ItemKind::ViaPoint, "via_points"),
+        (features, ItemKind::Feature, "features"),
+    ] {
+        for (i, (name, row, col)) in list.iter().enumerate() {
+            let origin = Origin::Inline(format!("world.{key}[{i}]"));
+            declared.push(kind, PointSpec::new(name.clone(), *row, *col), origin);
+        }
+    }
+    Ok(declared)
+}
+
+fn read_points_file(
+    places: &Places<'_>,
+    file: &Path,
+    declared: &mut Declared,
+) -> Result<(), ScenarioError> {
+    let text = std::fs::read_to_string(file).map_err(|e| {
+        places.caused(
+            "world.points.0",
+            format!("cannot read the points file {}", file.display()),
+            e,
+        )
+    })?;
+    let list = PointList::parse(&text, &file.display().to_string()).map_err(|e| match e {
+        TopoError::Points { line, message, .. } => ScenarioError::Invalid {
+            location: Location {
+                file: file.to_path_buf(),
+                line,
+                column: 1,
+            },
+            message,
+            hint: "each line is `via NAME ROW COL` or `feature NAME ROW COL`; `#` starts a comment"
+                .into(),
+            source: None,
+        },
+        e => places.caused("world.points.0", "the points file does not parse", e),
+    })?;
+    // The same lines PointList::parse reads, for the place of each name.
+    let mut lines = text.lines().enumerate().filter_map(|(i, raw)| {
+        let trimmed = raw.trim();
+        let mut fields = trimmed.split_whitespace();
+        let (first, name) = (fields.next()?, fields.next()?);
+        let after = raw.find(first).map_or(0, |b| b + first.len());
+        let column = raw[after..]
+            .find(name)
+            .map_or(1, |b| raw[..after + b].chars().count() + 1);
+        (!trimmed.starts_with('#')).then(|| (trimmed.starts_with("via"), i + 1, column))
+    });
+    let mut vias = list.via_points.into_iter();
+    let mut feats = list.features.into_iter();
+    for (is_via, line, column) in lines.by_ref() {
+        let (kind, spec) = if is_via {
+            (ItemKind::ViaPoint, vias.next())
+        } else {
+            (ItemKind::Feature, feats.next())
+        };
+        let origin = Origin::PointsFile(Location {
+            file: file.to_path_buf(),
+            line,
+            column,
+        });
+        if let Some(spec) = spec {
+            declared.push(kind, spec, origin);
+        }
+    }
+    Ok(())
+}
+
+fn place(places: &Places<'_>, d: &Decl) -> Location {
+    match &d.origin {
+        Origin::PointsFile(at) => at.clone(),
+        Origin::Inline(path) => places.location(path),
+        Origin::Linkage => places.location("world.auto_linkage"),
+    }
+}
+
+fn at(places: &Places<'_>, d: Option<&Decl>, message: String, hint: String) -> ScenarioError {
+    ScenarioError::Invalid {
+        location: d.map_or_else(|| places.location("world"), |d| place(places, d)),
+        message,
+        hint,
+        source: None,
+    }
+}
+
+/// A world's refusal, at the declaration or the value it is about.
+fn world_error(places: &Places<'_>, declared: &Declared, e: TopoError) -> ScenarioError {
+    let message = e.to_string();
+    match &e {
+        TopoError::DuplicateName { kind, name } => {
+            let mut found = declared.of(*kind, name);
+            let (first, second) = (found.next(), found.next());
+            let hint = first.map_or_else(String::new, |f| {
+                format!("the first {name:?} is declared at {}", place(places, f))
+            });
+            at(places, second.or(first), message, hint)
+        }
+        TopoError::InvalidName { kind, name } => at(
+            places,
+            declared.of(*kind, name).next(),
+            message,
+            "a name is ASCII letters, digits, '_' and '-', with no spaces".into(),
+        ),
+        TopoError::OutsideWorld {
+            kind, name, cell, ..
+        }
+        | TopoError::OnObstacle { kind, name, cell } => {
+            let d = declared
+                .of(*kind, name)
+                .find(|d| d.cell == (cell.row, cell.col));
+            let hint = "cells are (row, col) in the whole world, (0, 0) at the top left";
+            at(places, d, message, hint.into())
+        }
+        TopoError::SharedCell { first, second, .. } => {
+            let mut both: Vec<&Decl> = declared.of(ItemKind::ViaPoint, first).collect();
+            both.extend(declared.of(ItemKind::ViaPoint, second));
+            let (earlier, later) = (
+                both.iter().min_by_key(|d| order(declared, d)),
+                both.iter().max_by_key(|d| order(declared, d)),
+            );
+            let hint = earlier.map_or_else(String::new, |d| {
+                format!("{:?} is declared at {}", d.name, place(places, d))
+            });
+            at(places, later.copied(), message, hint)
+        }
+        TopoError::MapCount { expected, .. } => places.invalid(
+            "world.maps",
+            message,
+            format!("list {expected} map files, row-major, one per layout position"),
+        ),
+        TopoError::MapSize { map, .. } => {
+            places.invalid(&format!("world.maps[{map}]"), message, "")
+        }
+        TopoError::InvalidParameter { name, .. } => {
+            places.invalid(&format!("world.{name}"), message, "")
+        }
+        TopoError::Grid(_) => places.caused("world", "the maps cannot be laid out", e),
+        _ => places.world(e),
+    }
+}
+
+fn order(declared: &Declared, d: &Decl) -> usize {
+    declared
+        .decls
+        .iter()
+        .position(|x| std::ptr::eq(x, d))
+        .unwrap_or(usize::MAX)
+}
