@@ -42,6 +42,8 @@ pub(crate) enum WorldDto {
         features: Vec<PointDto>,
         #[serde(default = "default_radius")]
         sensing_radius: f64,
+        #[serde(default)]
+        max_memory_gb: Option<f64>,
     },
     /// One map file split into maps.
     Split {
@@ -60,6 +62,8 @@ pub(crate) enum WorldDto {
         sensing_radius: f64,
         #[serde(default)]
         unknown_as_free: bool,
+        #[serde(default)]
+        max_memory_gb: Option<f64>,
     },
 }
 

@@ -502,3 +502,39 @@ fn a_scenario_that_checks_nothing_is_refused_where_asked() {
         );
     }
 }
+
+/// The work limit: a world over `world.max_memory_gb` is refused before it
+/// is built, at the world section, with the estimate; a bad limit is
+/// refused at its value.
+#[test]
+fn the_work_limit_is_configurable_and_located() {
+    let small = with(&[(
+        "        points: Some(\"../../scenarios/worlds/paper/points.txt\"),\n",
+        "        points: Some(\"../../scenarios/worlds/paper/points.txt\"),\n        max_memory_gb: Some(0.0001),\n",
+    )]);
+    let (e, shown) = error_of("tight-limit.ron", &small);
+    assert!(e.location().is_some(), "{shown}");
+    assert!(
+        shown.starts_with(
+            "tight-limit.ron:3:12: the world is too large to build: 4 maps, 22 via-points"
+        ),
+        "{shown}"
+    );
+    assert!(
+        shown.contains("against a limit of 0.0 GB") && shown.contains("raise world.max_memory_gb"),
+        "{shown}"
+    );
+    let bad = with(&[(
+        "        points: Some(\"../../scenarios/worlds/paper/points.txt\"),\n",
+        "        points: Some(\"../../scenarios/worlds/paper/points.txt\"),\n        max_memory_gb: Some(-1.0),\n",
+    )]);
+    let (_, shown) = error_of("bad-limit.ron", &bad);
+    assert!(
+        shown.starts_with("bad-limit.ron:7:24: max_memory_gb = -1"),
+        "{shown}"
+    );
+    // A generous limit loads.
+    let file = dir().join("generous-limit.ron");
+    std::fs::write(&file, small.replace("Some(0.0001)", "Some(1.0)")).unwrap();
+    Scenario::load(&file).unwrap();
+}

@@ -233,6 +233,28 @@ impl World {
         features: &[PointSpec],
         config: &WorldConfig,
     ) -> Result<World, TopoError> {
+        World::new_within(
+            tiling,
+            maps,
+            via_points,
+            features,
+            config,
+            &WorkLimits::DEFAULT,
+        )
+    }
+
+    /// [`World::new`] with other work limits than [`WorkLimits::DEFAULT`].
+    ///
+    /// # Errors
+    /// As [`World::new`], and [`TopoError::TooLarge`].
+    pub fn new_within(
+        tiling: &Tiling,
+        maps: &[Grid],
+        via_points: &[PointSpec],
+        features: &[PointSpec],
+        config: &WorldConfig,
+        limits: &WorkLimits,
+    ) -> Result<World, TopoError> {
         if maps.len() != tiling.len() {
             return Err(TopoError::MapCount {
                 expected: tiling.len(),
@@ -253,14 +275,7 @@ impl World {
             }
         }
         let grid = tiling.assemble(maps)?;
-        World::build(
-            *tiling,
-            grid,
-            via_points,
-            features,
-            config,
-            &WorkLimits::DEFAULT,
-        )
+        World::build(*tiling, grid, via_points, features, config, limits)
     }
 
     /// Builds a world by splitting one large grid into maps of

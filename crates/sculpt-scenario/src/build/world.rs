@@ -4,7 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use sculpt_grid::{Grid, LoadOptions, Tiling, UnknownAs, load_map};
-use sculpt_topo::{ItemKind, PointList, PointSpec, TopoError, World, WorldConfig, auto_linkage};
+use sculpt_topo::{
+    ItemKind, PointList, PointSpec, TopoError, WorkLimits, World, WorldConfig,
+    auto_linkage_avoiding,
+};
 
 use crate::ScenarioError;
 use crate::dto::{PointDto, WorldDto};
@@ -86,6 +89,7 @@ fn maps_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErro
         via_points,
         features,
         sensing_radius,
+        max_memory_gb,
     } = dto
     else {
         unreachable!("called on Maps only");
@@ -140,12 +144,14 @@ fn maps_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErro
     let config = WorldConfig {
         sensing_radius: *sensing_radius,
     };
-    World::new(
+    let limits = limits(places, *max_memory_gb)?;
+    World::new_within(
         &tiling,
         &grids,
         &declared.list.via_points,
         &declared.list.features,
         &config,
+        &limits,
     )
     .map_err(|e| world_error(places, &declared, e))
 }
@@ -160,6 +166,7 @@ fn split_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErr
         features,
         sensing_radius,
         unknown_as_free,
+        max_memory_gb,
     } = dto
     else {
         unreachable!("called on Split only");
@@ -190,13 +197,15 @@ fn split_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErr
     };
     let grid = load_grid(places, &dir, map, "world.map", &options)?;
     let mut declared = declare(places, &dir, points, via_points, features)?;
+    let tiling = Tiling::covering(grid.rows(), grid.cols(), map_size.0, map_size.1)
+        .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
     if *auto {
-        let tiling = Tiling::covering(grid.rows(), grid.cols(), map_size.0, map_size.1)
-            .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
         let padded = tiling
             .pad(&grid)
             .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
-        for spec in auto_linkage(&padded, &tiling) {
+        let taken: Vec<sculpt_grid::Cell> =
+            declared.list.via_points.iter().map(|p| p.cell).collect();
+        for spec in auto_linkage_avoiding(&padded, &tiling, &taken) {
             declared.push(ItemKind::ViaPoint, spec, Origin::Linkage);
         }
     }
@@ -204,8 +213,24 @@ fn split_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErr
         sensing_radius: *sensing_radius,
     };
     let (vias, feats) = (&declared.list.via_points, &declared.list.features);
-    World::split(&grid, map_size.0, map_size.1, vias, feats, &config)
+    let limits = limits(places, *max_memory_gb)?;
+    World::split_within(&tiling, &grid, vias, feats, &config, &limits)
         .map_err(|e| world_error(places, &declared, e))
+}
+
+/// The work limit: `world.max_memory_gb`, or [`WorkLimits::DEFAULT`].
+fn limits(places: &Places<'_>, max_memory_gb: Option<f64>) -> Result<WorkLimits, ScenarioError> {
+    match max_memory_gb {
+        None => Ok(WorkLimits::DEFAULT),
+        Some(gb) if gb.is_finite() && gb > 0.0 => Ok(WorkLimits {
+            max_bytes: (gb * 1e9) as u64,
+        }),
+        Some(gb) => Err(places.invalid(
+            "world.max_memory_gb",
+            format!("max_memory_gb = {gb}: expected a finite number of gigabytes > 0"),
+            "the default is 8.6 (8 GiB); the estimate is printed when a world is refused",
+        )),
+    }
 }
 
 fn load_grid(
@@ -328,6 +353,11 @@ fn at(places: &Places<'_>, d: Option<&Decl>, message: String, hint: String) -> S
 fn world_error(places: &Places<'_>, declared: &Declared, e: TopoError) -> ScenarioError {
     let message = e.to_string();
     match &e {
+        TopoError::TooLarge { .. } => places.invalid(
+            "world",
+            message,
+            "use larger maps or fewer via-points, or raise world.max_memory_gb if the machine has the memory",
+        ),
         TopoError::DuplicateName { kind, name } => {
             let mut found = declared.of(*kind, name);
             let (first, second) = (found.next(), found.next());
