@@ -360,12 +360,7 @@ fn at_scale(
     let mut claims = fig.claims(s);
     claims.push(adversarial_claim(&adversarial, fig.optimal_value, r));
     claims.extend(paper_study.claims());
-    claims.extend(
-        fading
-            .claims()
-            .into_iter()
-            .filter(|c| c.id == ClaimId::IncorrectAdviceFades),
-    );
+    claims.extend(fading.claims());
     claims.extend(smoothing.claims());
     for c in &mut claims {
         if !c.scope.contains("R = ") {
