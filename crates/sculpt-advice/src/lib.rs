@@ -101,6 +101,6 @@ pub use crate::bias::Bias;
 pub use crate::error::AdviceError;
 pub use crate::graph::{Graph, PairId, StateId};
 pub use crate::reward::{
-    PairContext, RewardModel, UserRewardFn, closed_form_upper_bound, lower_bound, omega_lower,
-    omega_star, potentials, upper_bound,
+    BOUND_NOISE, PairContext, RewardModel, UserRewardFn, closed_form_upper_bound, lower_bound,
+    omega_lower, omega_star, potentials, upper_bound, within_bounds,
 };

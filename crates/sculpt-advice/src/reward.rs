@@ -36,6 +36,21 @@ pub fn lower_bound(max_q: f64, task_reward: f64) -> f64 {
     -max_q - task_reward
 }
 
+/// A smoothed user reward's residue below this is convergence error of the
+/// smoothing (it reaches its target geometrically), not a reward: the
+/// default `noise` of [`within_bounds`] at a converged tolerance of 1e-10.
+pub const BOUND_NOISE: f64 = 1e-9;
+
+/// Whether a user reward `r_v` lies within the bounds `(lower, upper)` as the
+/// guarantee states them: a positive `r_v` strictly below the upper bound,
+/// a negative one strictly above the lower bound, and none above
+/// `max(upper, 0)`. Residues within `noise` of 0 count as 0.
+pub fn within_bounds(r_v: f64, (lower, upper): (f64, f64), noise: f64) -> bool {
+    let above = r_v > noise && r_v >= upper;
+    let below = r_v < -noise && r_v <= lower;
+    !above && !below && r_v <= upper.max(0.0) + noise
+}
+
 /// The paper's closed-form upper bound for a single final reward `R` and no
 /// other rewards, for a state `n ≥ 1` steps from the goal:
 /// `r_v < (1 − γ²) γ^(n−1) R`. It is the exact threshold at which a reward
@@ -335,6 +350,25 @@ mod tests {
         assert_eq!(u.user_reward(&ctx(1, 4.0, 0.0)), Some(50.0));
         assert_eq!(u.user_reward(&ctx(-2, 4.0, 0.0)), Some(-20.0));
         assert!(RewardModel::Unbounded { k: f64::NAN }.validate().is_err());
+    }
+
+    #[test]
+    fn within_bounds_is_strict_with_a_noise_floor() {
+        let n = 1e-9;
+        assert!(within_bounds(0.05, (-1.0, 0.1), n));
+        assert!(!within_bounds(0.1, (-1.0, 0.1), n), "on the upper bound");
+        assert!(within_bounds(-0.5, (-1.0, 0.1), n));
+        assert!(!within_bounds(-1.0, (-1.0, 0.1), n), "on the lower bound");
+        // A negative upper bound (a goal transition): 0 and small negative
+        // rewards are allowed, a positive one is not.
+        assert!(within_bounds(0.0, (-2.0, -0.9), n));
+        assert!(within_bounds(-0.1, (-2.0, -0.9), n));
+        assert!(!within_bounds(0.01, (-2.0, -0.9), n));
+        // Residues within the noise are 0; beyond it they count.
+        assert!(within_bounds(5e-10, (-1.0, -0.5), n));
+        assert!(!within_bounds(2e-9, (-1.0, -0.5), n));
+        assert!(within_bounds(-5e-10, (0.3, 1.0), n));
+        assert!(!within_bounds(-2e-9, (0.3, 1.0), n));
     }
 
     #[test]

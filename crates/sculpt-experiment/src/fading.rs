@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 use sculpt_advice::{Advice, StateId};
-use sculpt_learn::{Counts, ExploreParams, Probabilities, Target, explore};
+use sculpt_learn::{Counts, Probabilities};
 use sculpt_topo::{ExecutionModel, Simulator};
 use serde::Serialize;
 
@@ -97,14 +97,8 @@ fn run_seed(
     let mut sim = Simulator::new(setting.world, model, seed ^ 0xFADE)?;
     let mut trace = Vec::with_capacity(budget.episodes);
     for episode in 0..budget.episodes {
-        let params = ExploreParams {
-            epsilon: budget.epsilon,
-            episodes: 1,
-            max_steps: budget.max_steps,
-            sweeps_per_step: 1,
-            seed: seed.wrapping_mul(7_919).wrapping_add(episode as u64),
-        };
-        explore(&mut l, &mut sim, &mut counts, Target::States, &params, None)?;
+        let episode_seed = seed.wrapping_mul(7_919).wrapping_add(episode as u64);
+        budget.episode(&mut l, &mut sim, &mut counts, episode_seed)?;
         let path = l.greedy_path(setting.task.start);
         let uses = path.states.windows(2).any(|w| (w[0], w[1]) == pair);
         trace.push((

@@ -137,20 +137,11 @@ impl UserRewardFn for WithoutF2 {
     }
 }
 
-/// Smoothed user rewards reach their targets geometrically; a residue below
-/// this is convergence error, not a reward.
-const NOISE: f64 = 1e-9;
-
-/// Property (i): positive user rewards strictly below the upper bound,
-/// negative ones strictly above the lower bound, none above `max(U, 0)`.
+/// Property (i) on every pair ([`sculpt_advice::within_bounds`]).
 pub fn bounds_hold(l: &TaskLearner<'_>) -> bool {
     (0..l.graph().pair_count()).all(|k| {
         let k = PairId(k as u32);
-        let rv = l.user_reward(k);
-        let (lower, upper) = l.bounds(k);
-        let above = rv > NOISE && rv >= upper;
-        let below = rv < -NOISE && rv <= lower;
-        !above && !below && rv <= upper.max(0.0) + NOISE
+        sculpt_advice::within_bounds(l.user_reward(k), l.bounds(k), sculpt_advice::BOUND_NOISE)
     })
 }
 

@@ -319,27 +319,12 @@ fn at_scale(
     progress(&format!("{tag}: Figure 4"), 0, 1);
     let fig = figure4(s, r)?;
     let set = setting("paper world", s, r)?;
-    let best_route: Vec<sculpt_advice::StateId> = {
-        let l = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
-        l.greedy_path(set.task.start).states
+    let optimal = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
+    let tuning = Advice::Pair {
+        state: advice.first.0,
+        target: advice.first.1,
     };
-    let conditions = [
-        Condition {
-            label: NO_ADVICE.into(),
-            advice: vec![],
-        },
-        Condition {
-            label: ALONG_A.into(),
-            advice: along(&best_route),
-        },
-        Condition {
-            label: TUNING.into(),
-            advice: vec![Advice::Pair {
-                state: advice.first.0,
-                target: advice.first.1,
-            }],
-        },
-    ];
+    let conditions = conditions(&optimal, Some(tuning));
     let label = format!("{tag}: speed-up, paper world");
     let paper_study = study(&set, &conditions, &config.budget, &|d, n| {
         progress(&label, d, n)
@@ -349,7 +334,7 @@ fn at_scale(
         seeds: config.fading_seeds,
         ..config.budget
     };
-    let fading = fading(&set, fading_pair(&set, &best_route)?, &fading_budget)?;
+    let fading = fading(&set, fading_pair(&set, &optimal)?, &fading_budget)?;
     progress(&format!("{tag}: smoothing"), 0, 1);
     let pair_advice: Vec<Advice> = [advice.first, advice.second]
         .iter()
@@ -378,14 +363,35 @@ fn at_scale(
     })
 }
 
+/// The speed-up conditions: no advice, advice along the best route (the
+/// greedy route of `optimal`), and, where given, the tuning advice.
+fn conditions(optimal: &sculpt_learn::TaskLearner<'_>, tuning: Option<Advice>) -> Vec<Condition> {
+    let best = optimal.greedy_path(optimal.task().start).states;
+    let mut out = vec![
+        Condition {
+            label: NO_ADVICE.into(),
+            advice: vec![],
+        },
+        Condition {
+            label: ALONG_A.into(),
+            advice: along(&best),
+        },
+    ];
+    out.extend(tuning.map(|a| Condition {
+        label: TUNING.into(),
+        advice: vec![a],
+    }));
+    out
+}
+
 /// The advice of the fading study: the start's most valuable action off
 /// the best route (the most plausible wrong turn), to be made unreliable.
 fn fading_pair(
     set: &Setting<'_>,
-    best: &[sculpt_advice::StateId],
+    l: &sculpt_learn::TaskLearner<'_>,
 ) -> Result<(sculpt_advice::StateId, sculpt_advice::StateId), ExperimentError> {
-    let l = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
     let start = set.task.start;
+    let best = l.greedy_path(start).states;
     set.graph
         .pairs(start)
         .map(|k| sculpt_advice::PairId(k as u32))
@@ -431,19 +437,8 @@ fn more_studies(
     settings
         .iter()
         .map(|set| {
-            let best = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?
-                .greedy_path(set.task.start)
-                .states;
-            let conditions = [
-                Condition {
-                    label: NO_ADVICE.into(),
-                    advice: vec![],
-                },
-                Condition {
-                    label: ALONG_A.into(),
-                    advice: along(&best),
-                },
-            ];
+            let optimal = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
+            let conditions = conditions(&optimal, None);
             let label = format!("speed-up, {}", set.name);
             study(set, &conditions, &config.budget, &|d, n| {
                 progress(&label, d, n)

@@ -116,30 +116,42 @@ fn random_case(setting: &Setting<'_>, seed: u64) -> (Task, Vec<Advice>) {
     }
     let mut timeline = Vec::new();
     for _ in 0..rng.random_range(3..=6) {
-        let s = StateId(rng.random_range(0..n));
-        let row = g.targets(s);
-        if row.is_empty() {
+        let Some(advice) = random_pair(&mut rng, g, &task, true) else {
             continue;
-        }
-        let bad: Vec<u32> = row
-            .iter()
-            .copied()
-            .filter(|&t| task.avoid.iter().any(|a| a.0.0 == t))
-            .collect();
-        let pick = if bad.is_empty() || rng.random_bool(0.5) {
-            row
-        } else {
-            &bad[..]
         };
-        let t = StateId(pick[rng.random_range(0..pick.len())]);
         for _ in 0..rng.random_range(1..=8) {
-            timeline.push(Advice::Pair {
-                state: s,
-                target: t,
-            });
+            timeline.push(advice);
         }
     }
     (task, timeline)
+}
+
+/// Advice for a random state with actions (`None` without): an action into
+/// a state to avoid where the state has one — with a fair coin for any
+/// action instead when `mixed` — else any of its actions.
+fn random_pair(
+    rng: &mut Xoshiro256PlusPlus,
+    g: &sculpt_advice::Graph,
+    task: &Task,
+    mixed: bool,
+) -> Option<Advice> {
+    let s = StateId(rng.random_range(0..g.states() as u32));
+    let row = g.targets(s);
+    if row.is_empty() {
+        return None;
+    }
+    let bad: Vec<u32> = row
+        .iter()
+        .copied()
+        .filter(|&t| task.avoid.iter().any(|a| a.0.0 == t))
+        .collect();
+    let pick = if bad.is_empty() || (mixed && rng.random_bool(0.5)) {
+        row
+    } else {
+        &bad[..]
+    };
+    let target = StateId(pick[rng.random_range(0..pick.len())]);
+    Some(Advice::Pair { state: s, target })
 }
 
 /// A random task on a random graph of 8 states (each pair present with
@@ -167,25 +179,9 @@ fn graph_case(seed: u64, alpha_v: f64) -> Result<bool, ExperimentError> {
     }
     let mut advice = Vec::new();
     for _ in 0..2 {
-        let s = StateId(rng.random_range(0..n));
-        let row = g.targets(s);
-        if row.is_empty() {
-            continue;
+        if let Some(a) = random_pair(&mut rng, &g, &task, false) {
+            advice.push((a, rng.random_range(5..=10)));
         }
-        let bad: Vec<u32> = row
-            .iter()
-            .copied()
-            .filter(|&t| task.avoid.iter().any(|a| a.0.0 == t))
-            .collect();
-        let pick = if bad.is_empty() { row } else { &bad[..] };
-        let t = StateId(pick[rng.random_range(0..pick.len())]);
-        advice.push((
-            Advice::Pair {
-                state: s,
-                target: t,
-            },
-            rng.random_range(5..=10),
-        ));
     }
     let mut converged = true;
     for update in [Update::Synchronous, Update::InPlace] {

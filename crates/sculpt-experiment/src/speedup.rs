@@ -67,6 +67,26 @@ pub struct Budget {
 }
 
 impl Budget {
+    /// One ε-greedy episode of this budget from the task's start (one
+    /// sweep per execution), seeded by `seed`.
+    pub(crate) fn episode(
+        &self,
+        learner: &mut TaskLearner<'_>,
+        sim: &mut Simulator<'_>,
+        counts: &mut Counts,
+        seed: u64,
+    ) -> Result<(), ExperimentError> {
+        let params = ExploreParams {
+            epsilon: self.epsilon,
+            episodes: 1,
+            max_steps: self.max_steps,
+            sweeps_per_step: 1,
+            seed,
+        };
+        explore(learner, sim, counts, Target::States, &params, None)?;
+        Ok(())
+    }
+
     /// 200 seeds of 150 episodes, ε = 0.2, at most 40 executions each.
     pub const DEFAULT: Budget = Budget {
         seeds: 200,
@@ -187,14 +207,8 @@ impl Setting<'_> {
         )?;
         let mut settled_at: Option<u64> = None;
         for episode in 0..budget.episodes {
-            let params = ExploreParams {
-                epsilon: budget.epsilon,
-                episodes: 1,
-                max_steps: budget.max_steps,
-                sweeps_per_step: 1,
-                seed: seed.wrapping_mul(1_000_003).wrapping_add(episode as u64),
-            };
-            explore(&mut l, &mut sim, &mut counts, Target::States, &params, None)?;
+            let episode_seed = seed.wrapping_mul(1_000_003).wrapping_add(episode as u64);
+            budget.episode(&mut l, &mut sim, &mut counts, episode_seed)?;
             if self.true_value(&l) >= (1.0 - WITHIN) * reference {
                 settled_at.get_or_insert(counts.executions());
             } else {

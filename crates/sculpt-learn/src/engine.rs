@@ -482,90 +482,10 @@ impl<'g> TaskLearner<'g> {
     }
 
     fn sweep_unchecked(&mut self, p: &[f64]) -> SweepReport {
-        let gamma = self.params.gamma;
-        let (offsets, targets) = self.graph.csr();
-        let (mut max_dq, mut max_drv) = (0.0f64, 0.0f64);
-        match self.params.update {
-            Update::Synchronous => {
-                let w_old = &self.w;
-                let (goal, special, into) = (&self.goal, &self.special, &self.into_reward);
-                // Row-aligned chunks of Q and of the next w.
-                let mut chunks = Vec::new();
-                let (mut q_rest, mut w_rest) = (&mut self.q[..], &mut self.w_next[..]);
-                let n = offsets.len() - 1;
-                let mut s0 = 0;
-                while s0 < n {
-                    let s1 = (s0 + CHUNK).min(n);
-                    let (qa, qb) = q_rest.split_at_mut((offsets[s1] - offsets[s0]) as usize);
-                    let (wa, wb) = w_rest.split_at_mut(s1 - s0);
-                    chunks.push((s0, qa, wa));
-                    (q_rest, w_rest) = (qb, wb);
-                    s0 = s1;
-                }
-                max_dq = chunks
-                    .into_par_iter()
-                    .map_init(Vec::new, |gathered: &mut Vec<f64>, (s0, qa, wa)| {
-                        let base = offsets[s0] as usize;
-                        // Gather the successors' values first: independent
-                        // loads, many in flight (the random reads dominate).
-                        let end = base + qa.len();
-                        gathered.clear();
-                        gathered.extend(targets[base..end].iter().map(|&t| w_old[t as usize]));
-                        let mut dq = 0.0f64;
-                        for (i, w_new) in wa.iter_mut().enumerate() {
-                            let s = s0 + i;
-                            if goal[s] || special[s] {
-                                continue;
-                            }
-                            let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
-                            let (best, d) = dense_row(
-                                &mut qa[a - base..b - base],
-                                gathered[a - base..b - base].iter().copied(),
-                                &p[a..b],
-                                gamma,
-                            );
-                            *w_new = into[s] + gamma * best;
-                            dq = dq.max(d);
-                        }
-                        dq
-                    })
-                    .reduce(|| 0.0, f64::max);
-                for idx in 0..self.special_rows.len() {
-                    let s = self.special_rows[idx] as usize;
-                    if self.goal[s] {
-                        continue;
-                    }
-                    let (best, dq, drv) = self.special_row(s, p);
-                    self.w_next[s] = self.into_reward[s] + gamma * best;
-                    max_dq = max_dq.max(dq);
-                    max_drv = max_drv.max(drv);
-                }
-                std::mem::swap(&mut self.w, &mut self.w_next);
-            }
-            Update::InPlace => {
-                for s in 0..self.graph.states() {
-                    if self.goal[s] {
-                        continue;
-                    }
-                    let (best, dq, drv) = if self.special[s] {
-                        self.special_row(s, p)
-                    } else {
-                        let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
-                        let w = &self.w;
-                        let (best, dq) = dense_row(
-                            &mut self.q[a..b],
-                            targets[a..b].iter().map(|&t| w[t as usize]),
-                            &p[a..b],
-                            gamma,
-                        );
-                        (best, dq, 0.0)
-                    };
-                    self.w[s] = self.into_reward[s] + gamma * best;
-                    max_dq = max_dq.max(dq);
-                    max_drv = max_drv.max(drv);
-                }
-            }
-        }
+        let (max_dq, max_drv) = match self.params.update {
+            Update::Synchronous => self.sweep_synchronous(p),
+            Update::InPlace => self.sweep_in_place(p),
+        };
         self.sweeps += 1;
         for i in 0..self.tracked.len() {
             let k = self.tracked[i];
@@ -576,6 +496,98 @@ impl<'g> TaskLearner<'g> {
             max_dq,
             max_drv,
         }
+    }
+
+    /// A synchronous sweep: plain rows in parallel chunks from the previous
+    /// sweep's `w`, then the special rows; returns `(max |ΔQ|, max |Δr_v|)`.
+    fn sweep_synchronous(&mut self, p: &[f64]) -> (f64, f64) {
+        let gamma = self.params.gamma;
+        let (offsets, targets) = self.graph.csr();
+        let w_old = &self.w;
+        let (goal, special, into) = (&self.goal, &self.special, &self.into_reward);
+        // Row-aligned chunks of Q and of the next w.
+        let mut chunks = Vec::new();
+        let (mut q_rest, mut w_rest) = (&mut self.q[..], &mut self.w_next[..]);
+        let n = offsets.len() - 1;
+        let mut s0 = 0;
+        while s0 < n {
+            let s1 = (s0 + CHUNK).min(n);
+            let (qa, qb) = q_rest.split_at_mut((offsets[s1] - offsets[s0]) as usize);
+            let (wa, wb) = w_rest.split_at_mut(s1 - s0);
+            chunks.push((s0, qa, wa));
+            (q_rest, w_rest) = (qb, wb);
+            s0 = s1;
+        }
+        let mut max_dq = chunks
+            .into_par_iter()
+            .map_init(Vec::new, |gathered: &mut Vec<f64>, (s0, qa, wa)| {
+                let base = offsets[s0] as usize;
+                // Gather the successors' values first: independent
+                // loads, many in flight (the random reads dominate).
+                let end = base + qa.len();
+                gathered.clear();
+                gathered.extend(targets[base..end].iter().map(|&t| w_old[t as usize]));
+                let mut dq = 0.0f64;
+                for (i, w_new) in wa.iter_mut().enumerate() {
+                    let s = s0 + i;
+                    if goal[s] || special[s] {
+                        continue;
+                    }
+                    let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
+                    let (best, d) = dense_row(
+                        &mut qa[a - base..b - base],
+                        gathered[a - base..b - base].iter().copied(),
+                        &p[a..b],
+                        gamma,
+                    );
+                    *w_new = into[s] + gamma * best;
+                    dq = dq.max(d);
+                }
+                dq
+            })
+            .reduce(|| 0.0, f64::max);
+        let mut max_drv = 0.0f64;
+        for idx in 0..self.special_rows.len() {
+            let s = self.special_rows[idx] as usize;
+            if self.goal[s] {
+                continue;
+            }
+            let (best, dq, drv) = self.special_row(s, p);
+            self.w_next[s] = self.into_reward[s] + gamma * best;
+            max_dq = max_dq.max(dq);
+            max_drv = max_drv.max(drv);
+        }
+        std::mem::swap(&mut self.w, &mut self.w_next);
+        (max_dq, max_drv)
+    }
+
+    /// An in-place sweep, state by state, each row reading the latest `w`.
+    fn sweep_in_place(&mut self, p: &[f64]) -> (f64, f64) {
+        let gamma = self.params.gamma;
+        let (offsets, targets) = self.graph.csr();
+        let (mut max_dq, mut max_drv) = (0.0f64, 0.0f64);
+        for s in 0..self.graph.states() {
+            if self.goal[s] {
+                continue;
+            }
+            let (best, dq, drv) = if self.special[s] {
+                self.special_row(s, p)
+            } else {
+                let (a, b) = (offsets[s] as usize, offsets[s + 1] as usize);
+                let w = &self.w;
+                let (best, dq) = dense_row(
+                    &mut self.q[a..b],
+                    targets[a..b].iter().map(|&t| w[t as usize]),
+                    &p[a..b],
+                    gamma,
+                );
+                (best, dq, 0.0)
+            };
+            self.w[s] = self.into_reward[s] + gamma * best;
+            max_dq = max_dq.max(dq);
+            max_drv = max_drv.max(drv);
+        }
+        (max_dq, max_drv)
     }
 
     /// The general update of one row (advice, intermediate rewards):

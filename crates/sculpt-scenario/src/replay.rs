@@ -398,13 +398,7 @@ impl Scenario {
             .pairs
             .iter()
             .filter(|r| {
-                // A residue below NOISE is convergence error of the
-                // smoothing, not a reward.
-                const NOISE: f64 = 1e-9;
-                let (lower, upper) = r.bounds;
-                (r.user_reward > NOISE && r.user_reward >= upper)
-                    || (r.user_reward < -NOISE && r.user_reward <= lower)
-                    || r.user_reward > upper.max(0.0) + NOISE
+                !sculpt_advice::within_bounds(r.user_reward, r.bounds, sculpt_advice::BOUND_NOISE)
             })
             .map(|r| {
                 format!(

@@ -373,22 +373,7 @@ impl World {
             candidates.extend(edges);
             domains.push(domain);
         }
-        candidates.sort_by(|a, b| {
-            (a.from, a.to)
-                .cmp(&(b.from, b.to))
-                .then(a.length.total_cmp(&b.length))
-                .then(a.map.cmp(&b.map))
-        });
-        candidates.dedup_by(|later, first| (later.from, later.to) == (first.from, first.to));
-
-        let n = via_points.len();
-        let mut offsets = vec![0u32; n + 1];
-        for e in &candidates {
-            offsets[e.from.get() + 1] += 1;
-        }
-        for s in 0..n {
-            offsets[s + 1] += offsets[s];
-        }
+        let (candidates, offsets) = best_controllers(candidates, via_points.len());
         let actions = candidates.iter().map(|e| e.to.action()).collect();
         let lengths = candidates.iter().map(|e| e.length).collect();
 
@@ -399,24 +384,7 @@ impl World {
                 cell: p.cell,
             })
             .collect();
-        let r2 = config.sensing_radius * config.sensing_radius;
-        let sees = via_points
-            .iter()
-            .map(|v| {
-                features
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, f)| {
-                        let (dr, dc) = (
-                            v.cell.row.abs_diff(f.cell.row),
-                            v.cell.col.abs_diff(f.cell.col),
-                        );
-                        ((dr * dr + dc * dc) as f64) <= r2 && line_of_sight(&grid, v.cell, f.cell)
-                    })
-                    .map(|(k, _)| FeatureId(k as u32))
-                    .collect()
-            })
-            .collect();
+        let sees = sightings(&grid, &via_points, &features, config.sensing_radius);
 
         Ok(World {
             tiling,
@@ -816,6 +784,53 @@ fn build_domain(
         }
     }
     Ok((domain, edges))
+}
+
+/// The best controller per pair over shared maps (shortest, then the lower
+/// map id), in CSR order, with the CSR offsets of `n` states.
+fn best_controllers(mut candidates: Vec<Edge>, n: usize) -> (Vec<Edge>, Vec<u32>) {
+    candidates.sort_by(|a, b| {
+        (a.from, a.to)
+            .cmp(&(b.from, b.to))
+            .then(a.length.total_cmp(&b.length))
+            .then(a.map.cmp(&b.map))
+    });
+    candidates.dedup_by(|later, first| (later.from, later.to) == (first.from, first.to));
+    let mut offsets = vec![0u32; n + 1];
+    for e in &candidates {
+        offsets[e.from.get() + 1] += 1;
+    }
+    for s in 0..n {
+        offsets[s + 1] += offsets[s];
+    }
+    (candidates, offsets)
+}
+
+/// Per via-point, the features within `radius` cells and in line of sight.
+fn sightings(
+    grid: &Grid,
+    via_points: &[ViaPoint],
+    features: &[Feature],
+    radius: f64,
+) -> Vec<Vec<FeatureId>> {
+    let r2 = radius * radius;
+    via_points
+        .iter()
+        .map(|v| {
+            features
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| {
+                    let (dr, dc) = (
+                        v.cell.row.abs_diff(f.cell.row),
+                        v.cell.col.abs_diff(f.cell.col),
+                    );
+                    ((dr * dr + dc * dc) as f64) <= r2 && line_of_sight(grid, v.cell, f.cell)
+                })
+                .map(|(k, _)| FeatureId(k as u32))
+                .collect()
+        })
+        .collect()
 }
 
 /// Linkage via-points placed automatically on a world split from one grid:
