@@ -1,11 +1,11 @@
 //! The RON scenario format, as plain serde data. Converted into the
 //! validated core types by [`crate::Scenario::load`]; nothing here is
-//! trusted.
+//! trusted. Serialized back by [`crate::Scenario::to_ron`].
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// A whole scenario file: `Scenario(...)`.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Scenario")]
 pub(crate) struct ScenarioDto {
     pub name: String,
@@ -26,7 +26,7 @@ pub(crate) struct ScenarioDto {
 /// `(NAME, ROW, COL)`.
 pub(crate) type PointDto = (String, usize, usize);
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) enum WorldDto {
     /// Separate map files laid out row-major.
@@ -65,6 +65,23 @@ pub(crate) enum WorldDto {
         #[serde(default)]
         max_memory_gb: Option<f64>,
     },
+    /// The whole occupancy grid inline, one text row per grid row (`#`
+    /// obstacle, `.` free), split into maps as `Split` does; reads no file.
+    Grid {
+        rows: Vec<String>,
+        #[serde(default = "default_map_size")]
+        map_size: (usize, usize),
+        #[serde(default)]
+        auto_linkage: bool,
+        #[serde(default)]
+        via_points: Vec<PointDto>,
+        #[serde(default)]
+        features: Vec<PointDto>,
+        #[serde(default = "default_radius")]
+        sensing_radius: f64,
+        #[serde(default)]
+        max_memory_gb: Option<f64>,
+    },
 }
 
 fn default_radius() -> f64 {
@@ -75,7 +92,7 @@ fn default_map_size() -> (usize, usize) {
     (50, 50)
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) enum TargetDto {
     ViaPoint(String),
@@ -84,7 +101,7 @@ pub(crate) enum TargetDto {
     Nothing,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Task")]
 pub(crate) struct TaskDto {
     pub start: String,
@@ -101,7 +118,7 @@ fn default_final_reward() -> f64 {
     1.0
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) enum ExecutionDto {
     Deterministic,
@@ -109,7 +126,7 @@ pub(crate) enum ExecutionDto {
     Slip { p_slip: f64, budget_factor: f64 },
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) enum ProbabilitiesDto {
     /// P stated by the model (the slip model is estimated by Monte Carlo).
@@ -141,13 +158,13 @@ fn default_sweeps_per_step() -> usize {
     1
 }
 
-#[derive(Clone, Copy, Debug, Deserialize)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize)]
 pub(crate) enum UpdateDto {
     Synchronous,
     InPlace,
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Learning")]
 pub(crate) struct LearningDto {
     #[serde(default = "default_gamma")]
@@ -199,7 +216,7 @@ impl Default for LearningDto {
     }
 }
 
-#[derive(Clone, Debug, Default, Deserialize)]
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) enum RewardsDto {
     #[default]
@@ -215,14 +232,14 @@ pub(crate) enum RewardsDto {
     },
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 pub(crate) enum RecommendDto {
     Pair(String, String),
     State(String),
     StateFrom(String, String),
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) enum StepDto {
     /// Sweep to convergence (or the budget); a labelled snapshot.
@@ -235,7 +252,7 @@ pub(crate) enum StepDto {
     Advise(RecommendDto),
 }
 
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 pub(crate) enum CheckDto {
     GreedyPath(Vec<String>),
     PassesThrough(String),

@@ -166,6 +166,9 @@ pub(crate) struct Places<'a> {
     pub file: &'a Path,
     /// Its values' places.
     pub spans: &'a Spans,
+    /// Whether the scenario may name files to read (maps, points lists):
+    /// false for an uploaded scenario ([`crate::Scenario::parse_uploaded`]).
+    pub reads_files: bool,
 }
 
 impl Places<'_> {

@@ -7,6 +7,23 @@
 //! of `sculpt-topo`, `sculpt-advice` and `sculpt-learn`; the core types have
 //! no serde derives.
 //!
+//! # For an interactive advisor
+//!
+//! - [`Replayer`] is the timeline one step at a time, the one
+//!   implementation of a replay: [`Scenario::replay`] steps it through the
+//!   scenario's timeline; an advisor steps it through steps it chooses as
+//!   it goes, reading the learner, P, the advice and the phases between
+//!   steps.
+//! - A `Grid` world (`world: Grid(rows: ["#..#", ...], map_size: (50, 50),
+//!   via_points: [...], features: [...])`) holds its whole occupancy grid
+//!   inline and is split into maps as a `Split` world's map file is, so a
+//!   scenario can be one self-contained text.
+//! - [`Scenario::parse_uploaded`] parses a scenario from a client,
+//!   refusing at its place any file name in it: it never reads a file.
+//! - [`Scenario::to_ron`] writes a scenario (with a timeline and
+//!   expectations of the caller's) back as such a text, world inline,
+//!   which replays to the same phases.
+//!
 //! # Example
 //! ```
 //! use sculpt_scenario::Scenario;
@@ -25,8 +42,10 @@ mod dto;
 mod error;
 pub mod json;
 mod replay;
+mod replayer;
 mod scenario;
 mod spans;
+mod write;
 
 pub use crate::error::{Cause, Location, ScenarioError};
 
@@ -35,4 +54,5 @@ pub use crate::error::{Cause, Location, ScenarioError};
 #[doc = include_str!("../../../README.md")]
 pub struct ReadmeDoctests;
 pub use crate::replay::{PairRow, Phase, Replay, Verdict};
+pub use crate::replayer::Replayer;
 pub use crate::scenario::{Check, Expectation, ProbabilitySource, Scenario, Step};

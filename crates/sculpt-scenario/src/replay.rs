@@ -2,13 +2,12 @@
 
 use sculpt_advice::{Advice, AdviceError, PairId, StateId};
 use sculpt_learn::{
-    Counts, HistoryRow, LearnError, PathEnd, Probabilities, TaskLearner, estimate_probabilities,
-    explore, model_probabilities,
+    HistoryRow, LearnError, PathEnd, Probabilities, TaskLearner, estimate_probabilities,
+    model_probabilities,
 };
-use sculpt_topo::Simulator;
 
 use crate::error::Places;
-use crate::{Check, ProbabilitySource, Scenario, ScenarioError, Step};
+use crate::{Check, ProbabilitySource, Replayer, Scenario, ScenarioError, Step};
 
 /// One state-action pair of a phase's converged tables.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -131,6 +130,7 @@ impl Scenario {
         Places {
             file: &self.path,
             spans: &self.spans,
+            reads_files: true,
         }
     }
 
@@ -192,67 +192,26 @@ impl Scenario {
         }
     }
 
-    /// Replays the timeline and checks the expectations.
+    /// Replays the timeline and checks the expectations: a [`Replayer`]
+    /// stepped through [`Scenario::timeline`], then the advised pairs'
+    /// history and one verdict per expectation.
+    ///
+    /// # Errors
+    /// As [`Replayer::new`]; advice the learner refuses, at its `Advise`
+    /// step ([`ScenarioError::Invalid`], by via-point names); other
+    /// failures of the learner ([`ScenarioError::Learn`]); a failure of a
+    /// `SpeedupAtLeast` measurement.
     pub fn replay(&self) -> Result<Replay, ScenarioError> {
         let places = self.places();
-        let fail = |e: LearnError| places.learn(e);
-        let mut learner = self.learner().map_err(fail)?;
-        let mut given = Vec::new();
-        let mut phases = Vec::new();
-        // Where P comes from: fixed, or the simulator's counts so far.
-        let known = match self.probabilities {
-            ProbabilitySource::Known => Some(self.known_probabilities()?),
-            ProbabilitySource::Learnt { .. } => None,
-        };
-        let (prior, schedule) = match &self.probabilities {
-            ProbabilitySource::Learnt { prior, explore } => (*prior, *explore),
-            ProbabilitySource::Known => ((1.0, 1.0), sculpt_learn::ExploreParams::DEFAULT),
-        };
-        let mut sim = Simulator::new(&self.world, self.execution.clone(), self.seed)
-            .map_err(|e| places.world(e))?;
-        let mut counts = Counts::new(&self.graph, prior.0, prior.1).map_err(fail)?;
-        let current = |counts: &Counts| {
-            known
-                .clone()
-                .unwrap_or_else(|| counts.probabilities(&self.graph))
-        };
+        let mut replayer = Replayer::new(self)?;
         for (index, step) in self.timeline.iter().enumerate() {
-            match step {
-                Step::Converge(label) | Step::Explore(_, label) => {
-                    if let Step::Explore(episodes, _) = step {
-                        let params = sculpt_learn::ExploreParams {
-                            episodes: *episodes,
-                            ..schedule
-                        };
-                        let (l, sim, counts) = (&mut learner, &mut sim, &mut counts);
-                        explore(l, sim, counts, self.target, &params, None).map_err(fail)?;
-                    }
-                    let p = current(&counts);
-                    let report = learner.run(&p).map_err(fail)?;
-                    phases.push(self.snapshot(
-                        label,
-                        &learner,
-                        &p,
-                        &given,
-                        report.converged,
-                        counts.executions(),
-                    ));
-                }
-                Step::Sweeps(n) => {
-                    let p = current(&counts);
-                    for _ in 0..*n {
-                        learner.sweep(&p).map_err(fail)?;
-                    }
-                }
-                Step::Advise(a) => {
-                    learner
-                        .advise(a, &current(&counts))
-                        .map_err(|e| self.advice_error(index, e))?;
-                    given.push(*a);
-                }
-            }
+            replayer.step(step).map_err(|e| match step {
+                Step::Advise(_) => self.advice_error(index, e),
+                _ => places.learn(e),
+            })?;
         }
-        let history = learner.history().to_vec();
+        let history = replayer.learner().history().to_vec();
+        let phases = replayer.phases().to_vec();
         let verdicts = self.verdicts(&phases)?;
         Ok(Replay {
             phases,
@@ -274,7 +233,8 @@ impl Scenario {
             .collect()
     }
 
-    fn snapshot(
+    /// A snapshot of `l` (see [`Replayer::snapshot`]).
+    pub(crate) fn snapshot(
         &self,
         label: &str,
         l: &TaskLearner<'_>,

@@ -106,6 +106,8 @@ pub struct Scenario {
     pub expect: Vec<Expectation>,
     /// Where each value of the file is, for located errors.
     pub(crate) spans: Spans,
+    /// The file as parsed, for [`Scenario::to_ron`].
+    pub(crate) dto: ScenarioDto,
 }
 
 impl Scenario {
@@ -156,11 +158,30 @@ impl Scenario {
     /// of range, NaN or infinite, map and points files that do not load,
     /// and the rules of `docs/scenarios.md`.
     pub fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
+        Scenario::parse_with(text, path, true)
+    }
+
+    /// Validates a scenario that came from elsewhere (a client of a
+    /// server), called `name` in error messages: as [`Scenario::parse`],
+    /// except that it reads no file, so its world is a `Grid` world (as
+    /// [`Scenario::to_ron`] writes). A file name in it (`Maps`'s `maps` or
+    /// `points`, `Split`'s `map` or `points`) is refused at that name.
+    ///
+    /// # Errors
+    /// As [`Scenario::parse`], and [`ScenarioError::Invalid`] at the first
+    /// file name of the world section.
+    pub fn parse_uploaded(text: &str, name: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::parse_with(text, Path::new(name), false)
+    }
+
+    /// [`Scenario::parse`], reading the files it names or refusing them.
+    fn parse_with(text: &str, path: &Path, reads_files: bool) -> Result<Scenario, ScenarioError> {
         let file = normalise(path);
         let spans = Spans::parse(text);
         let places = Places {
             file: &file,
             spans: &spans,
+            reads_files,
         };
         if text.trim().is_empty() {
             return Err(places.invalid(

@@ -538,3 +538,137 @@ fn the_work_limit_is_configurable_and_located() {
     std::fs::write(&file, small.replace("Some(0.0001)", "Some(1.0)")).unwrap();
     Scenario::load(&file).unwrap();
 }
+
+/// A small `Grid` world scenario: the whole map inline, no file.
+const GRID: &str = r#"Scenario(
+    name: "g",
+    world: Grid(
+        rows: [
+            "......",
+            "..##..",
+            "......",
+        ],
+        map_size: (3, 3),
+        via_points: [("a", 0, 0), ("m", 0, 2), ("b", 2, 5)],
+    ),
+    task: Task(start: "a", target: ViaPoint("b")),
+    timeline: [Converge("done")],
+    expect: [("done", ReachesTarget)],
+)
+"#;
+
+/// The error of `text` (marker removed) parsed as an upload called `name`.
+fn uploaded_error(name: &str, text: &str) -> String {
+    match Scenario::parse_uploaded(&text.replace(MARK, ""), name) {
+        Ok(_) => panic!("{name} should not load"),
+        Err(e) => {
+            assert!(e.location().is_some(), "{name}: located");
+            e.to_string()
+        }
+    }
+}
+
+#[test]
+fn a_grid_world_loads_from_its_text_alone() {
+    let s = Scenario::parse_uploaded(GRID, "g.ron").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.world.tiling().len(), 2, "3×6 cells in 3×3 maps");
+    assert!(s.world.via_points()[1].is_linkage());
+    assert!(s.replay().unwrap().passed());
+}
+
+/// A bad row is refused at the row, naming what is wrong.
+#[test]
+fn grid_rows_are_checked_at_the_row() {
+    let grid = |from: &str, to: &str| {
+        assert!(GRID.contains(from), "{from:?}");
+        GRID.replacen(from, to, 1)
+    };
+    for (name, text, expected) in [
+        (
+            "ragged.ron",
+            grid(r#""..##..","#, r#"‸"..##...","#),
+            "{file}:{at}: row 1 has 7 cells, but row 0 has 6: every row has as many (hint: a row is one character per cell: '#' an obstacle, '.' free)",
+        ),
+        (
+            "char.ron",
+            grid(r#""..##..","#, r#"‸"..#x..","#),
+            "{file}:{at}: row 1 has 'x' at column 4: expected '#' or '.' (hint: a row is one character per cell: '#' an obstacle, '.' free)",
+        ),
+        (
+            "no-rows.ron",
+            grid(
+                "rows: [\n            \"......\",\n            \"..##..\",\n            \"......\",\n        ],",
+                "rows: ‸[],",
+            ),
+            "{file}:{at}: no rows: the grid is empty (hint: a row is one character per cell: '#' an obstacle, '.' free)",
+        ),
+        (
+            "grid-map-size.ron",
+            grid("map_size: (3, 3)", "map_size: ‸(0, 3)"),
+            "{file}:{at}: map_size (0, 3): rows must be 1 to 1000 cells (hint: map_size is (rows, columns) of each map; the paper's maps are (50, 50))",
+        ),
+        (
+            "grid-obstacle.ron",
+            grid(r#"("b", 2, 5)"#, r#"‸("b", 1, 2)"#),
+            r#"{file}:{at}: via-point "b" at (1, 2) lies on an obstacle: move it to a free cell (hint: cells are (row, col) in the whole world, (0, 0) at the top left)"#,
+        ),
+    ] {
+        let at = marker(&text).unwrap_or_else(|| panic!("{name}: no marker"));
+        let want = expected.replace("{file}", name).replace("{at}", &at);
+        assert_eq!(uploaded_error(name, &text), want, "{name}");
+    }
+}
+
+/// An uploaded scenario names no file: each kind of file name is refused
+/// at the name, before anything is read.
+#[test]
+fn an_uploaded_scenario_cannot_name_files() {
+    let refused = "an uploaded scenario cannot name files: the advisor never reads a path given by a client (hint: embed the map as world: Grid(rows: [...], ...) — the advisor's Save writes such scenarios)";
+    let points = r#"points: Some(‸"../../scenarios/worlds/paper/points.txt")"#;
+    for (name, text) in [
+        (
+            "maps.ron",
+            with(&[(
+                r#"maps: ["../../scenarios/worlds/paper/map-0.txt""#,
+                r#"maps: [‸"../../scenarios/worlds/paper/map-0.txt""#,
+            )]),
+        ),
+        (
+            // No map files: the points file is still refused, at its name.
+            "points.ron",
+            with(&[
+                (
+                    r#"maps: ["../../scenarios/worlds/paper/map-0.txt", "../../scenarios/worlds/paper/map-1.txt", "../../scenarios/worlds/paper/map-2.txt", "../../scenarios/worlds/paper/map-3.txt"],"#,
+                    "maps: [],",
+                ),
+                (
+                    r#"points: Some("../../scenarios/worlds/paper/points.txt")"#,
+                    points,
+                ),
+            ]),
+        ),
+        (
+            "split.ron",
+            GOOD.replacen(
+                r#"Maps(
+        layout: (2, 2),
+        maps: ["../../scenarios/worlds/paper/map-0.txt", "../../scenarios/worlds/paper/map-1.txt", "../../scenarios/worlds/paper/map-2.txt", "../../scenarios/worlds/paper/map-3.txt"],"#,
+                "Split(\n        map: ‸\"../../scenarios/maps/turtlebot3_world/map.yaml\",",
+                1,
+            ),
+        ),
+    ] {
+        let at = marker(&text).unwrap_or_else(|| panic!("{name}: no marker"));
+        assert_eq!(
+            uploaded_error(name, &text),
+            format!("{name}:{at}: {refused}"),
+            "{name}"
+        );
+        // The same text, read from a file, may name files.
+        if name == "maps.ron" {
+            let file = dir().join(name);
+            std::fs::write(&file, text.replace(MARK, "")).unwrap();
+            Scenario::load(&file).unwrap();
+        }
+    }
+}

@@ -31,8 +31,8 @@ pub(crate) fn build(dto: ScenarioDto, places: &Places<'_>) -> Result<Scenario, S
     let timeline = timeline::build_timeline(&dto, &names, &learnt.probabilities)?;
     let expect = timeline::build_expectations(&dto, &names, &learnt.probabilities)?;
     Ok(Scenario {
-        name: dto.name,
-        description: dto.description,
+        name: dto.name.clone(),
+        description: dto.description.clone(),
         path: places.file.to_path_buf(),
         task,
         target,
@@ -46,6 +46,7 @@ pub(crate) fn build(dto: ScenarioDto, places: &Places<'_>) -> Result<Scenario, S
         graph,
         world,
         spans: Spans::default(),
+        dto,
     })
 }
 

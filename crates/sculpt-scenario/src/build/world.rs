@@ -75,9 +75,13 @@ pub(super) fn dir_of(path: &Path) -> PathBuf {
 
 /// Builds the world of `dto`.
 pub(super) fn build_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioError> {
+    for path in file_names(dto) {
+        refuse_if_uploaded(places, &path)?;
+    }
     match dto {
         WorldDto::Maps { .. } => maps_world(dto, places),
         WorldDto::Split { .. } => split_world(dto, places),
+        WorldDto::Grid { .. } => grid_world(dto, places),
     }
 }
 
@@ -160,7 +164,7 @@ fn split_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErr
     let WorldDto::Split {
         map,
         map_size,
-        auto_linkage: auto,
+        auto_linkage,
         points,
         via_points,
         features,
@@ -172,21 +176,13 @@ fn split_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErr
         unreachable!("called on Split only");
     };
     let dir = dir_of(places.file);
-    super::finite(
-        places,
-        "world.sensing_radius",
-        "sensing_radius",
-        *sensing_radius,
-    )?;
-    for (side, value) in [("rows", map_size.0), ("columns", map_size.1)] {
-        if !(1..=MAX_MAP_SIDE).contains(&value) {
-            return Err(places.invalid(
-                "world.map_size",
-                format!("map_size {map_size:?}: {side} must be 1 to {MAX_MAP_SIDE} cells"),
-                "map_size is (rows, columns) of each map; the paper's maps are (50, 50)",
-            ));
-        }
-    }
+    let split = Splitting {
+        map_size: *map_size,
+        auto_linkage: *auto_linkage,
+        sensing_radius: *sensing_radius,
+        max_memory_gb: *max_memory_gb,
+    };
+    split.check(places)?;
     let options = LoadOptions {
         unknown_as: if *unknown_as_free {
             UnknownAs::Free
@@ -196,26 +192,127 @@ fn split_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErr
         ..LoadOptions::default()
     };
     let grid = load_grid(places, &dir, map, "world.map", &options)?;
-    let mut declared = declare(places, &dir, points, via_points, features)?;
-    let tiling = Tiling::covering(grid.rows(), grid.cols(), map_size.0, map_size.1)
-        .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
-    if *auto {
-        let padded = tiling
-            .pad(&grid)
-            .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
-        let taken: Vec<sculpt_grid::Cell> =
-            declared.list.via_points.iter().map(|p| p.cell).collect();
-        for spec in auto_linkage_avoiding(&padded, &tiling, &taken) {
-            declared.push(ItemKind::ViaPoint, spec, Origin::Linkage);
+    let declared = declare(places, &dir, points, via_points, features)?;
+    split.world(places, &grid, declared)
+}
+
+fn grid_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioError> {
+    let WorldDto::Grid {
+        rows,
+        map_size,
+        auto_linkage,
+        via_points,
+        features,
+        sensing_radius,
+        max_memory_gb,
+    } = dto
+    else {
+        unreachable!("called on Grid only");
+    };
+    let split = Splitting {
+        map_size: *map_size,
+        auto_linkage: *auto_linkage,
+        sensing_radius: *sensing_radius,
+        max_memory_gb: *max_memory_gb,
+    };
+    split.check(places)?;
+    let grid = grid_of_rows(places, rows)?;
+    let declared = declare(places, Path::new("."), &None, via_points, features)?;
+    split.world(places, &grid, declared)
+}
+
+/// The grid of a `Grid` world's text rows, each error at its row.
+fn grid_of_rows(places: &Places<'_>, rows: &[String]) -> Result<Grid, ScenarioError> {
+    let hint = "a row is one character per cell: '#' an obstacle, '.' free";
+    let Some(first) = rows.first() else {
+        return Err(places.invalid("world.rows", "no rows: the grid is empty", hint));
+    };
+    let width = first.chars().count();
+    for (i, row) in rows.iter().enumerate() {
+        let at = format!("world.rows[{i}]");
+        if let Some((j, c)) = row.chars().enumerate().find(|&(_, c)| c != '#' && c != '.') {
+            return Err(places.invalid(
+                &at,
+                format!("row {i} has {c:?} at column {}: expected '#' or '.'", j + 1),
+                hint,
+            ));
+        }
+        let found = row.chars().count();
+        if found == 0 {
+            return Err(places.invalid(&at, format!("row {i} is empty"), hint));
+        }
+        if found != width {
+            return Err(places.invalid(
+                &at,
+                format!("row {i} has {found} cells, but row 0 has {width}: every row has as many"),
+                hint,
+            ));
         }
     }
-    let config = WorldConfig {
-        sensing_radius: *sensing_radius,
-    };
-    let (vias, feats) = (&declared.list.via_points, &declared.list.features);
-    let limits = limits(places, *max_memory_gb)?;
-    World::split_within(&tiling, &grid, vias, feats, &config, &limits)
-        .map_err(|e| world_error(places, &declared, e))
+    // The text map format's own parser, on rows now known to be plain.
+    Grid::parse_text(&rows.join("\n"))
+        .map_err(|e| places.caused("world.rows", "the grid cannot be made", e))
+}
+
+/// How a `Split` or `Grid` world's one grid becomes maps.
+struct Splitting {
+    map_size: (usize, usize),
+    auto_linkage: bool,
+    sensing_radius: f64,
+    max_memory_gb: Option<f64>,
+}
+
+impl Splitting {
+    /// The sensing radius and the map size, before any grid is read.
+    fn check(&self, places: &Places<'_>) -> Result<(), ScenarioError> {
+        super::finite(
+            places,
+            "world.sensing_radius",
+            "sensing_radius",
+            self.sensing_radius,
+        )?;
+        let map_size = self.map_size;
+        for (side, value) in [("rows", map_size.0), ("columns", map_size.1)] {
+            if !(1..=MAX_MAP_SIDE).contains(&value) {
+                return Err(places.invalid(
+                    "world.map_size",
+                    format!("map_size {map_size:?}: {side} must be 1 to {MAX_MAP_SIDE} cells"),
+                    "map_size is (rows, columns) of each map; the paper's maps are (50, 50)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `grid` split into maps of `map_size` (padded with obstacles at the
+    /// bottom and right), the declared points then the linkage points.
+    fn world(
+        &self,
+        places: &Places<'_>,
+        grid: &Grid,
+        mut declared: Declared,
+    ) -> Result<World, ScenarioError> {
+        let (rows, cols) = self.map_size;
+        let tiling = Tiling::covering(grid.rows(), grid.cols(), rows, cols)
+            .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
+        if self.auto_linkage {
+            let padded = tiling
+                .pad(grid)
+                .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
+            let taken: Vec<sculpt_grid::Cell> =
+                declared.list.via_points.iter().map(|p| p.cell).collect();
+            for spec in auto_linkage_avoiding(&padded, &tiling, &taken) {
+                declared.push(ItemKind::ViaPoint, spec, Origin::Linkage);
+            }
+        }
+        let config = WorldConfig {
+            sensing_radius: self.sensing_radius,
+        };
+        let (vias, feats) = (&declared.list.via_points, &declared.list.features);
+        let limits = limits(places, self.max_memory_gb)?;
+        World::split_within(&tiling, grid, vias, feats, &config, &limits)
+            .map_err(|e| world_error(places, &declared, e))
+    }
 }
 
 /// The work limit: `world.max_memory_gb`, or [`WorkLimits::DEFAULT`].
@@ -240,6 +337,7 @@ fn load_grid(
     path: &str,
     options: &LoadOptions,
 ) -> Result<Grid, ScenarioError> {
+    refuse_if_uploaded(places, path)?;
     let file = normalise(&dir.join(name));
     load_map(&file, options).map(|m| m.grid).map_err(|e| {
         places.caused(
@@ -248,6 +346,34 @@ fn load_grid(
             e,
         )
     })
+}
+
+/// The paths of the file names a world section gives, in order.
+fn file_names(dto: &WorldDto) -> Vec<String> {
+    let (mut names, points) = match dto {
+        WorldDto::Maps { maps, points, .. } => (
+            (0..maps.len())
+                .map(|i| format!("world.maps[{i}]"))
+                .collect(),
+            points,
+        ),
+        WorldDto::Split { points, .. } => (vec!["world.map".to_string()], points),
+        WorldDto::Grid { .. } => return Vec::new(),
+    };
+    names.extend(points.as_ref().map(|_| "world.points.0".to_string()));
+    names
+}
+
+/// A file name, written at `path`, in a scenario that may not read files.
+fn refuse_if_uploaded(places: &Places<'_>, path: &str) -> Result<(), ScenarioError> {
+    if places.reads_files {
+        return Ok(());
+    }
+    Err(places.invalid(
+        path,
+        "an uploaded scenario cannot name files: the advisor never reads a path given by a client",
+        "embed the map as world: Grid(rows: [...], ...) — the advisor's Save writes such scenarios",
+    ))
 }
 
 /// The points file, then the inline via-points and features, each with
@@ -261,6 +387,7 @@ fn declare(
 ) -> Result<Declared, ScenarioError> {
     let mut declared = Declared::default();
     if let Some(name) = file {
+        refuse_if_uploaded(places, "world.points.0")?;
         read_points_file(places, &normalise(&dir.join(name)), &mut declared)?;
     }
     for (list, kind, key) in [

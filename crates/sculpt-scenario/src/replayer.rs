@@ -1,0 +1,229 @@
+//! The timeline, one step at a time: the one implementation of a replay,
+//! which [`Scenario::replay`] runs to the end and an interactive caller
+//! (an advisor) drives step by step.
+
+use sculpt_advice::Advice;
+use sculpt_learn::{Counts, ExploreParams, LearnError, Probabilities, TaskLearner, explore};
+use sculpt_topo::Simulator;
+
+use crate::{Phase, ProbabilitySource, Scenario, ScenarioError, Step};
+
+/// A scenario's learner part way through a timeline: the learner, the
+/// simulator and its counts (P learnt) or the known P, the advice given and
+/// the phases snapshot so far.
+///
+/// Stepping it through `scenario.timeline` is exactly
+/// [`Scenario::replay`]; any other sequence of [`Step`]s (one an advisor
+/// chooses as it goes) runs the same way. Cloning it forks the run: the
+/// clone continues identically, simulator and random streams included.
+///
+/// # Example
+/// ```
+/// use sculpt_scenario::{Replayer, Scenario};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.ron");
+/// let scenario = Scenario::load(path)?;
+/// let mut replayer = Replayer::new(&scenario)?;
+/// for step in &scenario.timeline {
+///     replayer.step(step)?;
+/// }
+/// assert_eq!(replayer.phases(), scenario.replay()?.phases);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Replayer<'s> {
+    scenario: &'s Scenario,
+    learner: TaskLearner<'s>,
+    sim: Simulator<'s>,
+    counts: Counts,
+    /// P, when the scenario states it; else the counts' estimate is P.
+    known: Option<Probabilities>,
+    /// The exploration schedule (its `episodes` set per step).
+    schedule: ExploreParams,
+    advice: Vec<Advice>,
+    phases: Vec<Phase>,
+    /// Whether phases are kept in `phases` (an interactive caller that
+    /// keeps its own states turns this off: each phase holds every pair).
+    keep_phases: bool,
+}
+
+impl<'s> Replayer<'s> {
+    /// A fresh learner of `scenario` before its first step: no sweeps, no
+    /// advice, no executions; a known P is computed here (the slip model's
+    /// by Monte Carlo, as [`Scenario::known_probabilities`]).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Learn`] or [`ScenarioError::World`] if the learner,
+    /// the known P or the simulator cannot be made.
+    pub fn new(scenario: &'s Scenario) -> Result<Replayer<'s>, ScenarioError> {
+        let places = scenario.places();
+        let fail = |e: LearnError| places.learn(e);
+        let learner = scenario.learner().map_err(fail)?;
+        let known = match scenario.probabilities {
+            ProbabilitySource::Known => Some(scenario.known_probabilities()?),
+            ProbabilitySource::Learnt { .. } => None,
+        };
+        let (prior, schedule) = match &scenario.probabilities {
+            ProbabilitySource::Learnt { prior, explore } => (*prior, *explore),
+            ProbabilitySource::Known => ((1.0, 1.0), ExploreParams::DEFAULT),
+        };
+        let sim = Simulator::new(&scenario.world, scenario.execution.clone(), scenario.seed)
+            .map_err(|e| places.world(e))?;
+        let counts = Counts::new(&scenario.graph, prior.0, prior.1).map_err(fail)?;
+        Ok(Replayer {
+            scenario,
+            learner,
+            sim,
+            counts,
+            known,
+            schedule,
+            advice: Vec::new(),
+            phases: Vec::new(),
+            keep_phases: true,
+        })
+    }
+
+    /// Runs one step, as [`Scenario::replay`] does: `Converge` and
+    /// `Explore` return their phase's snapshot (also kept in
+    /// [`Replayer::phases`]); `Sweeps` and `Advise` return `None`.
+    ///
+    /// The step is not checked against the scenario's rules (an `Explore`
+    /// with P known explores the simulator but learns on the known P; a
+    /// label may repeat); the learner's refusals are returned as they are,
+    /// for the caller to report ([`Scenario::replay`] reports refused
+    /// advice at its step). After an error the replayer may be part way
+    /// through the step: clone it first to be able to go back.
+    ///
+    /// # Errors
+    /// The learner's: advice that is not applicable or cannot be reached,
+    /// a failure of a sweep or of the simulator.
+    pub fn step(&mut self, step: &Step) -> Result<Option<Phase>, LearnError> {
+        match step {
+            Step::Converge(label) => self.converge(label).map(Some),
+            Step::Explore(episodes, label) => {
+                self.explore(*episodes)?;
+                self.converge(label).map(Some)
+            }
+            Step::Sweeps(n) => {
+                let p = self.probabilities();
+                for _ in 0..*n {
+                    self.learner.sweep(&p)?;
+                }
+                Ok(None)
+            }
+            Step::Advise(a) => {
+                let p = self.probabilities();
+                self.learner.advise(a, &p)?;
+                self.advice.push(*a);
+                Ok(None)
+            }
+        }
+    }
+
+    /// `step(&Step::Explore(episodes, label))`, calling `progress(done, of)`
+    /// as it goes: the phase is exactly the `Explore` step's.
+    ///
+    /// Progress is reported per chunk of episodes, and the episodes run as
+    /// one chunk: `progress(0, episodes)` before, `progress(episodes,
+    /// episodes)` after the exploration, then the convergence run. One
+    /// [`sculpt_learn::explore`] call seeds its exploration stream and
+    /// starts its record of the features seen afresh, so splitting the
+    /// episodes over several calls would explore differently from the
+    /// one-shot step; finer progress needs a resumable exploration in
+    /// `sculpt-learn`.
+    ///
+    /// # Errors
+    /// As [`Replayer::step`].
+    pub fn explore_with_progress(
+        &mut self,
+        episodes: usize,
+        label: &str,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<Phase, LearnError> {
+        progress(0, episodes);
+        self.explore(episodes)?;
+        progress(episodes, episodes);
+        self.converge(label)
+    }
+
+    /// `episodes` ε-greedy episodes from the start, as an `Explore` step
+    /// runs them before it converges.
+    fn explore(&mut self, episodes: usize) -> Result<(), LearnError> {
+        let params = ExploreParams {
+            episodes,
+            ..self.schedule
+        };
+        let (l, sim, counts) = (&mut self.learner, &mut self.sim, &mut self.counts);
+        explore(l, sim, counts, self.scenario.target, &params, None)?;
+        Ok(())
+    }
+
+    /// Sweeps until converged (or the budget) on the current P, and
+    /// snapshots the phase `label`.
+    fn converge(&mut self, label: &str) -> Result<Phase, LearnError> {
+        let p = self.probabilities();
+        let report = self.learner.run(&p)?;
+        let phase = self.snapshot_with(label, &p, report.converged);
+        if self.keep_phases {
+            self.phases.push(phase.clone());
+        }
+        Ok(phase)
+    }
+
+    /// The learner, as it is now.
+    pub fn learner(&self) -> &TaskLearner<'s> {
+        &self.learner
+    }
+
+    /// The current P: the known one, or the estimate from the executions so
+    /// far.
+    pub fn probabilities(&self) -> Probabilities {
+        self.known
+            .clone()
+            .unwrap_or_else(|| self.counts.probabilities(&self.scenario.graph))
+    }
+
+    /// The advice given so far, in order.
+    pub fn advice(&self) -> &[Advice] {
+        &self.advice
+    }
+
+    /// Whether later phases are kept in [`Replayer::phases`] (the default).
+    /// Each phase holds a row per pair, so a caller that runs long timelines
+    /// and clones the replayer (an advisor's undo checkpoints) turns it off.
+    pub fn keep_phases(&mut self, keep: bool) {
+        self.keep_phases = keep;
+    }
+
+    /// The phases snapshot so far, in order.
+    pub fn phases(&self) -> &[Phase] {
+        &self.phases
+    }
+
+    /// Controller executions so far (P learnt; 0 with P known).
+    pub fn executions(&self) -> u64 {
+        self.counts.executions()
+    }
+
+    /// The scenario being replayed.
+    pub fn scenario(&self) -> &'s Scenario {
+        self.scenario
+    }
+
+    /// A snapshot of the learner now, labelled `label`, recording whether
+    /// its last run `converged` (not kept in [`Replayer::phases`]).
+    pub fn snapshot(&self, label: &str, converged: bool) -> Phase {
+        self.snapshot_with(label, &self.probabilities(), converged)
+    }
+
+    fn snapshot_with(&self, label: &str, p: &Probabilities, converged: bool) -> Phase {
+        self.scenario.snapshot(
+            label,
+            &self.learner,
+            p,
+            &self.advice,
+            converged,
+            self.counts.executions(),
+        )
+    }
+}

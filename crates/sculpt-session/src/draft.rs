@@ -1,0 +1,301 @@
+//! A world being laid out: a map split into 50×50 maps with automatic
+//! linkage via-points, to which a person adds via-points before choosing a
+//! start and a target.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use sculpt_grid::{Cell, Grid, LoadOptions, Tiling, load_map};
+use sculpt_topo::{PointSpec, WorkLimits, World, WorldConfig, auto_linkage_avoiding};
+
+use crate::SessionError;
+use crate::view::*;
+
+/// The size of the maps a draft's grid is split into (the paper's).
+const MAP_SIZE: (usize, usize) = (50, 50);
+
+/// A map without a task yet: the automatic linkage via-points and the
+/// via-points a person placed.
+#[derive(Debug)]
+pub struct Draft {
+    name: String,
+    grid: Grid,
+    tiling: Tiling,
+    placed: Vec<PointSpec>,
+    world: World,
+    view: WorldView,
+    revision: u64,
+}
+
+impl Draft {
+    /// A draft on the map file at `path` (text, PGM or ROS map_server
+    /// YAML; unknown cells are obstacles), read by the server itself: never
+    /// call this with a path a client sent.
+    ///
+    /// # Errors
+    /// The map not loading, or a world above the default work limits.
+    pub fn from_map_file(path: &Path) -> Result<Draft, SessionError> {
+        let loaded =
+            load_map(path, &LoadOptions::default()).map_err(|e| SessionError::InvalidEdit {
+                message: format!("{}: the map does not load: {e}", path.display()),
+            })?;
+        let name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .map(sanitise)
+            .unwrap_or_else(|| "map".into());
+        Draft::from_grid(&name, loaded.grid)
+    }
+
+    /// A draft on a text map (`#` obstacle, `.` free, one line per row), as
+    /// a client uploads it.
+    ///
+    /// # Errors
+    /// The text not being a map, or a world above the default work limits.
+    pub fn from_map_text(name: &str, text: &str) -> Result<Draft, SessionError> {
+        let grid = Grid::parse_text(text).map_err(|e| SessionError::InvalidEdit {
+            message: format!("the map text does not parse: {e}"),
+        })?;
+        Draft::from_grid(&sanitise(name), grid)
+    }
+
+    fn from_grid(name: &str, grid: Grid) -> Result<Draft, SessionError> {
+        let tiling =
+            Tiling::covering(grid.rows(), grid.cols(), MAP_SIZE.0, MAP_SIZE.1).map_err(|e| {
+                SessionError::InvalidEdit {
+                    message: format!("the map cannot be split into 50×50 maps: {e}"),
+                }
+            })?;
+        let world = build(&tiling, &grid, &[])?;
+        let view = world_view(&world);
+        Ok(Draft {
+            name: name.to_string(),
+            grid,
+            tiling,
+            placed: Vec::new(),
+            world,
+            view,
+            revision: 0,
+        })
+    }
+
+    /// Places a via-point named `name` at global cell `[row, col]` (free,
+    /// inside the map); the linkage via-points are placed again around it.
+    ///
+    /// # Errors
+    /// A name already used or not of letters, digits, `_` and `-`; a cell
+    /// outside the map or on an obstacle.
+    pub fn add_via_point(&mut self, name: &str, cell: [usize; 2]) -> Result<(), SessionError> {
+        let invalid = |message: String| SessionError::InvalidEdit { message };
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return Err(invalid(format!(
+                "via-point name {name:?}: use ASCII letters, digits, `_` and `-`"
+            )));
+        }
+        if self.world.via_points().iter().any(|v| v.name == name) {
+            return Err(invalid(format!("a via-point is already named {name:?}")));
+        }
+        let at = Cell {
+            row: cell[0],
+            col: cell[1],
+        };
+        if !self.grid.contains(at) {
+            return Err(invalid(format!(
+                "cell {cell:?} is outside the {}×{} map",
+                self.grid.rows(),
+                self.grid.cols()
+            )));
+        }
+        if !self.grid.is_free(at) {
+            return Err(invalid(format!(
+                "cell {cell:?} is an obstacle: place via-points on free cells"
+            )));
+        }
+        let mut placed = self.placed.clone();
+        placed.push(PointSpec {
+            name: name.to_string(),
+            cell: at,
+        });
+        let world = build(&self.tiling, &self.grid, &placed)?;
+        self.view = world_view(&world);
+        self.world = world;
+        self.placed = placed;
+        self.revision += 1;
+        Ok(())
+    }
+
+    /// The revision: 0 when opened, one more per via-point placed.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// The draft as a snapshot: the world, no task, nothing learnt.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            revision: self.revision,
+            scenario: ScenarioView {
+                name: self.name.clone(),
+                description:
+                    "a map being laid out: place via-points, then choose a start and a target"
+                        .into(),
+            },
+            world: Some(self.view.clone()),
+            world_revision: self.revision,
+            task: None,
+            learning: None,
+            timeline: TimelineView {
+                steps: Vec::new(),
+                redo: Vec::new(),
+                can_undo: false,
+            },
+        }
+    }
+
+    /// A self-contained scenario of this world with the task of reaching
+    /// `target` from `start` (R = 1, P known, 0.995 per cell), to open with
+    /// `sculpt_scenario::Scenario::parse_uploaded`.
+    ///
+    /// # Errors
+    /// An unknown via-point name, or a target equal to the start.
+    pub fn scenario_ron(&self, start: &str, target: &str) -> Result<String, SessionError> {
+        for name in [start, target] {
+            if self.world.via_point_id(name).is_err() {
+                return Err(SessionError::UnknownViaPoint {
+                    name: name.to_string(),
+                    known: crate::session::closest(
+                        name,
+                        self.world.via_points().iter().map(|v| &v.name),
+                    ),
+                });
+            }
+        }
+        if start == target {
+            return Err(SessionError::InvalidEdit {
+                message: format!("the target {target:?} is the start: choose two via-points"),
+            });
+        }
+        let mut ron = String::new();
+        let _ = writeln!(ron, "Scenario(\n    name: {:?},", self.name);
+        ron.push_str("    world: Grid(\n        rows: [\n");
+        for line in &self.view.grid {
+            let _ = writeln!(ron, "            \"{line}\",");
+        }
+        let _ = writeln!(
+            ron,
+            "        ],\n        map_size: ({}, {}),\n        auto_linkage: false,\n        via_points: [",
+            MAP_SIZE.0, MAP_SIZE.1
+        );
+        for v in self.world.via_points() {
+            let _ = writeln!(
+                ron,
+                "            ({:?}, {}, {}),",
+                v.name, v.cell.row, v.cell.col
+            );
+        }
+        ron.push_str("        ],\n    ),\n");
+        let _ = writeln!(
+            ron,
+            "    task: Task(start: {start:?}, target: ViaPoint({target:?})),\n    learning: Learning(probabilities: Known(LengthDecay(per_cell: 0.995))),\n    timeline: [Converge(\"initial\")],\n    expect: [(\"initial\", ReachesTarget)],\n)"
+        );
+        Ok(ron)
+    }
+}
+
+/// The world of a draft: the placed via-points, then the linkage
+/// via-points on the shared borders (avoiding the placed cells).
+fn build(tiling: &Tiling, grid: &Grid, placed: &[PointSpec]) -> Result<World, SessionError> {
+    let taken: Vec<Cell> = placed.iter().map(|p| p.cell).collect();
+    let padded = tiling.pad(grid).map_err(|e| SessionError::InvalidEdit {
+        message: e.to_string(),
+    })?;
+    let mut points = placed.to_vec();
+    points.extend(auto_linkage_avoiding(&padded, tiling, &taken));
+    Ok(World::split_within(
+        tiling,
+        grid,
+        &points,
+        &[],
+        &WorldConfig::PAPER,
+        &WorkLimits::DEFAULT,
+    )?)
+}
+
+/// A file stem made into a scenario name.
+fn sanitise(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
+                c
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    if s.is_empty() { "map".into() } else { s }
+}
+
+/// The world as the page draws it.
+pub(crate) fn world_view(world: &World) -> WorldView {
+    let grid = world.grid();
+    let tiling = world.tiling();
+    let rows = (0..grid.rows())
+        .map(|r| {
+            (0..grid.cols())
+                .map(|c| {
+                    if grid.is_free(Cell { row: r, col: c }) {
+                        '.'
+                    } else {
+                        '#'
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let cell = |c: Cell| [c.row, c.col];
+    WorldView {
+        rows: grid.rows(),
+        cols: grid.cols(),
+        grid: rows,
+        maps: tiling
+            .map_ids()
+            .map(|m| MapView {
+                index: m.0 as usize,
+                origin: cell(tiling.map_origin(m)),
+                size: [tiling.map_rows(), tiling.map_cols()],
+            })
+            .collect(),
+        via_points: world
+            .via_points()
+            .iter()
+            .map(|v| ViaPointView {
+                name: v.name.clone(),
+                cell: cell(v.cell),
+                linkage: v.is_linkage(),
+                maps: v.maps.iter().map(|m| m.0 as usize).collect(),
+            })
+            .collect(),
+        features: world
+            .features()
+            .iter()
+            .map(|f| FeatureView {
+                name: f.name.clone(),
+                cell: cell(f.cell),
+            })
+            .collect(),
+        pairs: world
+            .edges()
+            .iter()
+            .map(|e| PairPathView {
+                from: world.via_point(e.from).name.clone(),
+                to: world.via_point(e.to).name.clone(),
+                cells: e.cells.iter().map(|&c| cell(c)).collect(),
+                length: e.length,
+            })
+            .collect(),
+    }
+}

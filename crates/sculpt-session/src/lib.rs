@@ -1,0 +1,46 @@
+//! An advisor's session: a world, a task and a timeline of advice.
+//!
+//! A [`Session`] borrows a loaded [`sculpt_scenario::Scenario`] and keeps a
+//! timeline of steps (recommendations, exploration) on top of the
+//! scenario's first phase. Every step is replayed by
+//! [`sculpt_scenario::Replayer`], the same code that replays scenario files,
+//! so a session saved with [`Session::to_ron`] replays under
+//! `cargo xtask run` to the same route. Undo drops the last step (the
+//! learner returns to its state before it, kept as a checkpoint); redo
+//! gives it again. [`Session::snapshot`] is the whole state by via-point
+//! names, as the browser advisor draws it.
+//!
+//! A [`Draft`] is a world still being laid out (a map with automatic
+//! linkage via-points, to which a person adds via-points), before a start
+//! and a target make it a scenario.
+//!
+//! # Example
+//! ```
+//! use sculpt_scenario::Scenario;
+//! use sculpt_session::{AdviceRequest, Opening, Session, SessionLimits};
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.ron");
+//! let scenario = Scenario::load(path)?;
+//! let mut session = Session::open(&scenario, Opening::Fresh, &SessionLimits::default())?;
+//! let pair = |f: &str, t: &str| AdviceRequest::Pair { pair: [f.into(), t.into()] };
+//! session.advise(&pair("start", "west-office"))?;
+//! let route = |s: &Session<'_>| s.snapshot(false).learning.unwrap().route.states;
+//! assert_eq!(route(&session), ["start", "west-office", "hall-w", "hall-s", "target"]);
+//! session.advise(&pair("hall-w", "start"))?;
+//! assert_eq!(route(&session), ["start", "west-office", "hall-n", "hall-e", "target"]);
+//! session.undo()?;
+//! assert_eq!(route(&session), ["start", "west-office", "hall-w", "hall-s", "target"]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+mod draft;
+mod error;
+mod session;
+mod view;
+
+pub use crate::draft::Draft;
+pub use crate::error::SessionError;
+pub use crate::session::{Opening, Session, SessionLimits};
+pub use crate::view::*;

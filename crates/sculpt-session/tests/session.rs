@@ -1,0 +1,440 @@
+//! Sessions on the bundled scenarios: the paper's advice by names, undo and
+//! redo exactly, saving as a scenario that replays to the same route, and
+//! every refusal by name.
+
+use proptest::prelude::*;
+use sculpt_scenario::Scenario;
+use sculpt_session::*;
+
+fn bundled(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}.ron", env!("CARGO_MANIFEST_DIR"));
+    Scenario::load(path).expect("bundled scenario loads")
+}
+
+fn pair(f: &str, t: &str) -> AdviceRequest {
+    AdviceRequest::Pair {
+        pair: [f.into(), t.into()],
+    }
+}
+
+fn learning(s: &Session<'_>) -> LearningView {
+    s.snapshot(false).learning.expect("a task")
+}
+
+fn route(s: &Session<'_>) -> Vec<String> {
+    learning(s).route.states
+}
+
+const A: [&str; 4] = ["start", "hall-n", "hall-e", "target"];
+const B: [&str; 5] = ["start", "west-office", "hall-w", "hall-s", "target"];
+const C: [&str; 5] = ["start", "west-office", "hall-n", "hall-e", "target"];
+
+fn open(scenario: &Scenario) -> Session<'_> {
+    Session::open(scenario, Opening::Fresh, &SessionLimits::default()).unwrap()
+}
+
+#[test]
+fn the_papers_advice_gives_b_then_c_and_undo_brings_b_back() {
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    assert_eq!(route(&s), A);
+    assert_eq!(s.revision(), 0);
+    assert!(learning(&s).previous_route.is_none());
+    s.advise(&pair("start", "west-office")).unwrap();
+    assert_eq!(route(&s), B);
+    assert_eq!(learning(&s).previous_route.unwrap().states, A);
+    assert!(learning(&s).neutralised.is_empty());
+    s.advise(&pair("hall-w", "start")).unwrap();
+    let c = learning(&s);
+    assert_eq!(c.route.states, C);
+    assert_eq!(c.route.end, RouteEndView::Goal);
+    assert_eq!(c.previous_route.unwrap().states, B);
+    // Figure 3 made visible: the recommendation is held at its bound, and
+    // following it would close the loop.
+    assert_eq!(c.neutralised.len(), 1, "{:?}", c.neutralised);
+    let n = &c.neutralised[0];
+    assert_eq!((n.from.as_str(), n.to.as_str()), ("hall-w", "start"));
+    assert_eq!(
+        n.loop_closed.as_deref().unwrap(),
+        ["hall-w", "start", "west-office", "hall-w"]
+    );
+    assert!(
+        n.reason.starts_with("neutralised by the bound"),
+        "{}",
+        n.reason
+    );
+    assert_eq!(s.revision(), 2);
+    s.undo().unwrap();
+    assert_eq!(route(&s), B);
+    assert_eq!(learning(&s).previous_route.unwrap().states, C);
+    let t = s.snapshot(false).timeline;
+    assert_eq!(t.steps.len(), 2);
+    assert_eq!(t.redo.len(), 1);
+    assert!(t.can_undo);
+    s.redo().unwrap();
+    assert_eq!(route(&s), C);
+    assert_eq!(s.revision(), 4);
+}
+
+#[test]
+fn every_pair_carries_its_numbers_and_bounds() {
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    s.advise(&pair("start", "west-office")).unwrap();
+    let snap = s.snapshot(true);
+    let world = snap.world.unwrap();
+    let l = snap.learning.unwrap();
+    assert_eq!(world.pairs.len(), l.pairs.len());
+    for (w, p) in world.pairs.iter().zip(&l.pairs) {
+        assert_eq!((&w.from, &w.to), (&p.from, &p.to));
+        assert!(w.cells.len() >= 2);
+        assert!(p.lower <= p.upper || p.bias == 0, "{p:?}");
+    }
+    let advised = l
+        .pairs
+        .iter()
+        .find(|p| p.from == "start" && p.to == "west-office")
+        .unwrap();
+    // The paper's bias: n_s − 1 for the recommended action, −1 for the
+    // others at its state.
+    let at_start = l.pairs.iter().filter(|p| p.from == "start").count() as i64;
+    assert_eq!(advised.bias, at_start - 1);
+    for other in l
+        .pairs
+        .iter()
+        .filter(|p| p.from == "start" && p.to != "west-office")
+    {
+        assert_eq!(other.bias, -1);
+        assert!(other.user_reward <= 0.0);
+    }
+    assert!(advised.user_reward > 0.0 && advised.user_reward < advised.upper);
+    // V is the largest Q at each non-goal state.
+    for st in &l.states {
+        let best = l
+            .pairs
+            .iter()
+            .filter(|p| p.from == st.name)
+            .map(|p| p.q)
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !st.goal && best.is_finite() {
+            assert_eq!(st.v, best, "{}", st.name);
+        }
+    }
+    // The live curves: one per advised pair, one point per sweep.
+    assert_eq!(l.curves.len(), 1);
+    let curve = &l.curves[0];
+    assert_eq!(
+        (curve.from.as_str(), curve.to.as_str()),
+        ("start", "west-office")
+    );
+    assert_eq!(curve.sweeps.len(), curve.user_reward.len());
+    assert!(curve.sweeps.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(*curve.user_reward.last().unwrap(), advised.user_reward);
+}
+
+#[test]
+fn a_saved_session_replays_to_the_same_route_and_numbers() {
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    s.advise(&pair("start", "west-office")).unwrap();
+    s.advise(&AdviceRequest::State {
+        state: "hall-s".into(),
+        from: Some("west-office".into()),
+    })
+    .unwrap();
+    s.advise(&pair("hall-w", "start")).unwrap();
+    let ron = s.to_ron();
+    let saved =
+        Scenario::parse_uploaded(&ron, "saved.ron").unwrap_or_else(|e| panic!("{e}\n{ron}"));
+    let replay = saved.replay().unwrap();
+    assert!(replay.passed(), "{:?}", replay.verdicts);
+    assert!(replay.verdicts.len() >= 3, "{:?}", replay.verdicts);
+    let last = replay.phases.last().unwrap();
+    assert_eq!(
+        saved.names(&last.greedy_path).replace(" → ", ","),
+        route(&s).join(",")
+    );
+    let mine = learning(&s).pairs;
+    for (row, p) in last.pairs.iter().zip(&mine) {
+        assert_eq!(row.q.to_bits(), p.q.to_bits());
+        assert_eq!(row.user_reward.to_bits(), p.user_reward.to_bits());
+    }
+    // Opening the saved scenario with its timeline gives the same session.
+    let reopened = Session::open(&saved, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    assert_eq!(route(&reopened), route(&s));
+    assert_eq!(reopened.snapshot(false).timeline.steps.len(), 4);
+}
+
+#[test]
+fn a_loaded_timeline_is_undone_step_by_step() {
+    let paper = bundled("paper");
+    let mut s = Session::open(&paper, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    let t = s.snapshot(false).timeline;
+    let labels: Vec<&str> = t.steps.iter().map(|x| x.label.as_str()).collect();
+    assert_eq!(labels, ["a", "b", "c"]);
+    assert_eq!(t.steps[0].action, ActionView::Start);
+    assert_eq!(
+        t.steps[1].action,
+        ActionView::Advice {
+            advice: pair("start", "west-office")
+        }
+    );
+    assert_eq!(route(&s), C);
+    s.undo().unwrap();
+    assert_eq!(route(&s), B);
+    s.undo().unwrap();
+    assert_eq!(route(&s), A);
+    assert!(matches!(s.undo(), Err(SessionError::NothingToUndo)));
+}
+
+#[test]
+fn refusals_name_the_via_points() {
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    let e = s.advise(&pair("start", "hall-x")).unwrap_err();
+    assert_eq!(e.code(), "unknown_via_point");
+    assert!(e.to_string().contains("\"hall-x\""), "{e}");
+    assert!(e.hint().unwrap().contains("hall-"), "{:?}", e.hint());
+    let e = s.advise(&pair("start", "target")).unwrap_err();
+    assert_eq!(e.code(), "not_applicable");
+    assert!(
+        e.to_string()
+            .contains("a^target is not applicable at via-point start"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("a^west-office"), "{e}");
+    let e = s
+        .advise(&AdviceRequest::State {
+            state: "start".into(),
+            from: None,
+        })
+        .unwrap_err();
+    assert_eq!(e.code(), "empty_recommendation");
+    assert_eq!(s.undo().unwrap_err().code(), "nothing_to_undo");
+    assert_eq!(s.redo().unwrap_err().code(), "nothing_to_redo");
+    assert_eq!(
+        s.explore(5, &mut |_, _| {}).unwrap_err().code(),
+        "nothing_to_explore"
+    );
+    // Nothing refused changed anything.
+    assert_eq!(s.revision(), 0);
+    assert_eq!(route(&s), A);
+}
+
+#[test]
+fn the_timeline_is_bounded() {
+    let paper = bundled("paper");
+    let limits = SessionLimits {
+        max_steps: 2,
+        max_episodes: 10,
+    };
+    let mut s = Session::open(&paper, Opening::Fresh, &limits).unwrap();
+    s.advise(&pair("start", "west-office")).unwrap();
+    let e = s.advise(&pair("start", "west-office")).unwrap_err();
+    assert_eq!(e.code(), "timeline_full");
+    assert!(e.to_string().contains("2 steps"), "{e}");
+}
+
+#[test]
+fn new_advice_clears_redo() {
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    s.advise(&pair("start", "west-office")).unwrap();
+    s.undo().unwrap();
+    s.advise(&pair("hall-w", "start")).unwrap();
+    assert!(s.snapshot(false).timeline.redo.is_empty());
+    assert_eq!(s.redo().unwrap_err().code(), "nothing_to_redo");
+}
+
+#[test]
+fn exploration_reports_progress_and_undoes() {
+    let learnt = bundled("learnt-p");
+    let mut s = open(&learnt);
+    let before = learning(&s);
+    let mut seen = Vec::new();
+    s.explore(30, &mut |done, of| seen.push((done, of)))
+        .unwrap();
+    assert_eq!(seen.last(), Some(&(30, 30)));
+    assert!(seen.windows(2).all(|w| w[0].0 <= w[1].0));
+    let after = learning(&s);
+    assert!(after.executions > before.executions);
+    assert_eq!(
+        s.snapshot(false).timeline.steps[1].action,
+        ActionView::Explore { episodes: 30 }
+    );
+    let e = s.explore(0, &mut |_, _| {}).unwrap_err();
+    assert_eq!(e.code(), "out_of_range");
+    s.undo().unwrap();
+    assert_eq!(learning(&s).executions, before.executions);
+    s.redo().unwrap();
+    assert_eq!(learning(&s), after_without_previous(&after, &s));
+}
+
+/// `after` with the previous route of the session's current view (a redo
+/// comes from another route than the first exploration did).
+fn after_without_previous(after: &LearningView, s: &Session<'_>) -> LearningView {
+    LearningView {
+        previous_route: learning(s).previous_route,
+        ..after.clone()
+    }
+}
+
+#[test]
+fn a_draft_becomes_a_session() {
+    let text = vec![".".repeat(100); 50].join("\n");
+    let mut d = Draft::from_map_text("lab", &text).unwrap();
+    let linkage = d.snapshot().world.unwrap().via_points.len();
+    assert!(linkage >= 1);
+    assert!(d.snapshot().task.is_none());
+    d.add_via_point("west", [25, 10]).unwrap();
+    d.add_via_point("east", [25, 90]).unwrap();
+    assert_eq!(d.revision(), 2);
+    let e = d.add_via_point("west", [20, 20]).unwrap_err();
+    assert!(e.to_string().contains("already named"), "{e}");
+    let e = d.add_via_point("far", [60, 20]).unwrap_err();
+    assert!(e.to_string().contains("outside"), "{e}");
+    let e = d.add_via_point("bad name", [20, 20]).unwrap_err();
+    assert!(e.to_string().contains("letters"), "{e}");
+    let e = d.scenario_ron("west", "nowhere").unwrap_err();
+    assert_eq!(e.code(), "unknown_via_point");
+    let ron = d.scenario_ron("west", "east").unwrap();
+    let scenario =
+        Scenario::parse_uploaded(&ron, "lab.ron").unwrap_or_else(|e| panic!("{e}\n{ron}"));
+    let s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    let r = route(&s);
+    assert_eq!(r.first().unwrap(), "west");
+    assert_eq!(r.last().unwrap(), "east");
+    assert_eq!(learning(&s).route.end, RouteEndView::Goal);
+}
+
+#[test]
+fn obstacles_refuse_via_points() {
+    let mut rows = vec![".".repeat(60); 20];
+    rows[5] = "#".repeat(60);
+    let mut d = Draft::from_map_text("walls", &rows.join("\n")).unwrap();
+    let e = d.add_via_point("x", [5, 3]).unwrap_err();
+    assert!(e.to_string().contains("obstacle"), "{e}");
+}
+
+#[derive(Clone, Debug)]
+enum Op {
+    Advise(usize),
+    Undo,
+    Redo,
+}
+
+/// Pairs of the paper world to advise, by names.
+const PAIRS: [(&str, &str); 5] = [
+    ("start", "west-office"),
+    ("hall-w", "start"),
+    ("hall-w", "hall-s"),
+    ("start", "hall-n"),
+    ("hall-n", "hall-e"),
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// After any sequence of advice, undo and redo, the session is exactly
+    /// (bit for bit) a fresh session given the advice in effect.
+    #[test]
+    fn undo_and_redo_are_exact(ops in prop::collection::vec(
+        prop_oneof![(0..PAIRS.len()).prop_map(Op::Advise), Just(Op::Undo), Just(Op::Redo)], 1..8)) {
+        let paper = bundled("paper");
+        let mut s = open(&paper);
+        let mut effect: Vec<usize> = Vec::new();
+        let mut undone: Vec<usize> = Vec::new();
+        for op in &ops {
+            match op {
+                Op::Advise(i) => {
+                    s.advise(&pair(PAIRS[*i].0, PAIRS[*i].1)).unwrap();
+                    effect.push(*i);
+                    undone.clear();
+                }
+                Op::Undo => match effect.pop() {
+                    Some(i) => { s.undo().unwrap(); undone.push(i); }
+                    None => prop_assert!(s.undo().is_err()),
+                },
+                Op::Redo => match undone.pop() {
+                    Some(i) => { s.redo().unwrap(); effect.push(i); }
+                    None => prop_assert!(s.redo().is_err()),
+                },
+            }
+        }
+        let mut fresh = open(&paper);
+        for &i in &effect {
+            fresh.advise(&pair(PAIRS[i].0, PAIRS[i].1)).unwrap();
+        }
+        let (mine, theirs) = (learning(&s), learning(&fresh));
+        prop_assert_eq!(&mine.route, &theirs.route);
+        for (a, b) in mine.pairs.iter().zip(&theirs.pairs) {
+            prop_assert_eq!(a.q.to_bits(), b.q.to_bits());
+            prop_assert_eq!(a.user_reward.to_bits(), b.user_reward.to_bits());
+            prop_assert_eq!(a.bias, b.bias);
+        }
+        prop_assert_eq!(s.snapshot(false).timeline.steps.len(), effect.len() + 1);
+        prop_assert_eq!(s.snapshot(false).timeline.redo.len(), undone.len());
+    }
+}
+
+#[test]
+fn undo_far_back_replays_from_a_sparse_checkpoint_exactly() {
+    // 40 steps: more than the 16 recent checkpoints kept, so undoing to
+    // step 5 replays from the sparse checkpoint at 0 (or 16) forward.
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    let advice: Vec<AdviceRequest> = (0..40)
+        .map(|i| {
+            let (f, t) = PAIRS[i % PAIRS.len()];
+            pair(f, t)
+        })
+        .collect();
+    for a in &advice {
+        s.advise(a).unwrap();
+    }
+    for _ in 0..35 {
+        s.undo().unwrap();
+    }
+    let mut fresh = open(&paper);
+    for a in &advice[..5] {
+        fresh.advise(a).unwrap();
+    }
+    let (mine, theirs) = (learning(&s), learning(&fresh));
+    assert_eq!(mine.route, theirs.route);
+    for (a, b) in mine.pairs.iter().zip(&theirs.pairs) {
+        assert_eq!(a.q.to_bits(), b.q.to_bits());
+        assert_eq!(a.user_reward.to_bits(), b.user_reward.to_bits());
+    }
+    assert_eq!(mine.curves, theirs.curves);
+    assert_eq!(mine.sweeps, theirs.sweeps);
+    // Redo all the way gives the 40-step state again.
+    for _ in 0..35 {
+        s.redo().unwrap();
+    }
+    let mut all = open(&paper);
+    for a in &advice {
+        all.advise(a).unwrap();
+    }
+    assert_eq!(learning(&s).pairs, learning(&all).pairs);
+}
+
+#[test]
+fn a_saved_exploration_replays_exactly() {
+    let learnt = bundled("learnt-p");
+    let mut s = open(&learnt);
+    let mut calls = 0;
+    s.explore(45, &mut |_, _| calls += 1).unwrap();
+    // 45 episodes in chunks of 3: progress before and after each of 15.
+    assert_eq!(calls, 16);
+    let ron = s.to_ron();
+    assert_eq!(ron.matches("Explore(").count(), 15, "{ron}");
+    let saved = Scenario::parse_uploaded(&ron, "saved.ron").unwrap();
+    let replay = saved.replay().unwrap();
+    assert!(replay.passed(), "{:?}", replay.verdicts);
+    let last = replay.phases.last().unwrap();
+    assert_eq!(last.executions, learning(&s).executions);
+    for (row, p) in last.pairs.iter().zip(&learning(&s).pairs) {
+        assert_eq!(row.q.to_bits(), p.q.to_bits());
+        assert_eq!(row.p.to_bits(), p.p.to_bits());
+    }
+}
