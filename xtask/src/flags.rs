@@ -72,6 +72,23 @@ xflags::xflags! {
             /// Start cell as ROW,COL (required).
             required --start start: String
         }
+        /// Serve the browser advisor: a page to give advice and watch the learner.
+        ///
+        /// Opens FILE (a scenario .ron, its timeline kept, or a map .yaml,
+        /// .yml, .pgm or .txt to lay via-points on; by default the bundled
+        /// paper scenario, fresh), prints the page's URL with the session
+        /// (http://127.0.0.1:8765/?session=ID) and serves until Ctrl-C.
+        /// docs/advisor.md describes the page and its API.
+        cmd advise {
+            /// Scenario or map file to open (default: the bundled paper scenario).
+            optional file: PathBuf
+            /// Address to listen on, ADDR or ADDR:PORT (default 127.0.0.1).
+            /// Anything but loopback is warned about: the advisor has no
+            /// authentication.
+            optional --bind bind: String
+            /// Port to listen on (default 8765; 0 picks a free one).
+            optional --port port: u16
+        }
         /// Print the list of commands, or one command's arguments and options.
         cmd help {
             /// The command to describe; without it, the list of commands.
@@ -297,6 +314,7 @@ mod tests {
                 "check",
                 "reproduce-paper",
                 "path",
+                "advise",
                 "help"
             ]
         );

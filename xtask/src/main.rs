@@ -10,6 +10,7 @@
 //! the commands; `cargo xtask help COMMAND` or `cargo xtask COMMAND --help`
 //! shows that command only (see `flags.rs`, the grammar it comes from).
 
+mod advise;
 mod check;
 mod figures;
 mod flags;
@@ -109,6 +110,7 @@ fn main() -> ExitCode {
         flags::XtaskCmd::Run(cmd) => cmd.run(),
         flags::XtaskCmd::Check(cmd) => cmd.run(),
         flags::XtaskCmd::ReproducePaper(cmd) => cmd.run(),
+        flags::XtaskCmd::Advise(cmd) => cmd.run(),
         flags::XtaskCmd::Help(cmd) => help(cmd.command.as_deref()),
     };
     match result {

@@ -347,12 +347,13 @@ fn a_closed_pipe_ends_quietly() {
 }
 
 /// The commands of the grammar, in the order the help lists them.
-const COMMANDS: [&str; 6] = [
+const COMMANDS: [&str; 7] = [
     "potential",
     "run",
     "check",
     "reproduce-paper",
     "path",
+    "advise",
     "help",
 ];
 
@@ -543,4 +544,54 @@ fn a_missing_command_or_flag_points_to_the_help() {
     let out = xtask(&["run", "--jsn", "x.json"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr_of(&out).contains("--jsn"));
+}
+
+/// `advise --help` shows the advisor's arguments and options.
+#[test]
+fn advise_help_shows_its_options() {
+    let out = xtask(&["advise", "--help"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    let text = stdout_of(&out);
+    assert!(text.starts_with("cargo xtask advise\n"), "{text}");
+    for wanted in ["[file]", "--bind <bind>", "--port <port>", "Ctrl-C"] {
+        assert!(
+            text.contains(wanted),
+            "advise --help lacks {wanted}: {text}"
+        );
+    }
+    let bad = xtask(&["advise", "--bind", "nowhere"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr_of(&bad).contains("--bind"), "{}", stderr_of(&bad));
+}
+
+/// `advise --port 0` prints the page's URL with the session, and the
+/// session is served there.
+#[test]
+fn advise_serves_the_paper_session_at_the_printed_url() {
+    use std::io::{BufRead, BufReader, Read, Write};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .args(["advise", "--port", "0"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("xtask runs");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let url = line.trim().to_string();
+    let rest = url.strip_prefix("http://127.0.0.1:").expect(&url);
+    let (port, id) = rest.split_once("/?session=").expect(&url);
+    let mut stream = std::net::TcpStream::connect(format!("127.0.0.1:{port}")).unwrap();
+    write!(
+        stream,
+        "GET /api/sessions/{id}?world=false HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut response = String::new();
+    stream.read_to_string(&mut response).unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(response.starts_with("HTTP/1.1 200"), "{response:.300}");
+    assert!(response.contains(r#""name":"paper""#), "{response:.300}");
 }

@@ -169,6 +169,9 @@ pub(crate) struct Places<'a> {
     /// Whether the scenario may name files to read (maps, points lists):
     /// false for an uploaded scenario ([`crate::Scenario::parse_uploaded`]).
     pub reads_files: bool,
+    /// The most work an uploaded scenario's world may take (`None` for a
+    /// file, whose `max_memory_gb` may raise the default).
+    pub ceiling: Option<sculpt_topo::WorkLimits>,
 }
 
 impl Places<'_> {

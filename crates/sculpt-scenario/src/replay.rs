@@ -131,6 +131,7 @@ impl Scenario {
             file: &self.path,
             spans: &self.spans,
             reads_files: true,
+            ceiling: None,
         }
     }
 

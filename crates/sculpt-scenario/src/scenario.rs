@@ -158,7 +158,7 @@ impl Scenario {
     /// of range, NaN or infinite, map and points files that do not load,
     /// and the rules of `docs/scenarios.md`.
     pub fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
-        Scenario::parse_with(text, path, true)
+        Scenario::parse_with(text, path, None)
     }
 
     /// Validates a scenario that came from elsewhere (a client of a
@@ -171,17 +171,39 @@ impl Scenario {
     /// As [`Scenario::parse`], and [`ScenarioError::Invalid`] at the first
     /// file name of the world section.
     pub fn parse_uploaded(text: &str, name: &str) -> Result<Scenario, ScenarioError> {
-        Scenario::parse_with(text, Path::new(name), false)
+        Scenario::parse_uploaded_within(text, name, &sculpt_topo::WorkLimits::DEFAULT)
     }
 
-    /// [`Scenario::parse`], reading the files it names or refusing them.
-    fn parse_with(text: &str, path: &Path, reads_files: bool) -> Result<Scenario, ScenarioError> {
+    /// [`Scenario::parse_uploaded`] with a ceiling on the world's work: the
+    /// world is refused above `ceiling` (or above its own, lower,
+    /// `max_memory_gb`), and a `max_memory_gb` above `ceiling` is refused
+    /// at its place. A server sets the ceiling so that its sessions fit in
+    /// its memory.
+    ///
+    /// # Errors
+    /// As [`Scenario::parse_uploaded`].
+    pub fn parse_uploaded_within(
+        text: &str,
+        name: &str,
+        ceiling: &sculpt_topo::WorkLimits,
+    ) -> Result<Scenario, ScenarioError> {
+        Scenario::parse_with(text, Path::new(name), Some(*ceiling))
+    }
+
+    /// [`Scenario::parse`], reading the files it names, or (with a work
+    /// ceiling) refusing them.
+    fn parse_with(
+        text: &str,
+        path: &Path,
+        upload: Option<sculpt_topo::WorkLimits>,
+    ) -> Result<Scenario, ScenarioError> {
         let file = normalise(path);
         let spans = Spans::parse(text);
         let places = Places {
             file: &file,
             spans: &spans,
-            reads_files,
+            reads_files: upload.is_none(),
+            ceiling: upload,
         };
         if text.trim().is_empty() {
             return Err(places.invalid(

@@ -608,6 +608,14 @@ fn grid_rows_are_checked_at_the_row() {
             "{file}:{at}: map_size (0, 3): rows must be 1 to 1000 cells (hint: map_size is (rows, columns) of each map; the paper's maps are (50, 50))",
         ),
         (
+            "grid-memory.ron",
+            grid(
+                "map_size: (3, 3)",
+                "map_size: (3, 3), max_memory_gb: ‸Some(100.0)",
+            ),
+            "{file}:{at}: max_memory_gb = 100: an uploaded scenario cannot raise the work limit above the server's 8.6 GB (hint: leave max_memory_gb out, or run the scenario from a file with cargo xtask run)",
+        ),
+        (
             "grid-obstacle.ron",
             grid(r#"("b", 2, 5)"#, r#"‸("b", 1, 2)"#),
             r#"{file}:{at}: via-point "b" at (1, 2) lies on an obstacle: move it to a free cell (hint: cells are (row, col) in the whole world, (0, 0) at the top left)"#,

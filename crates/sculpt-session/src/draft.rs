@@ -25,6 +25,7 @@ pub struct Draft {
     world: World,
     view: WorldView,
     revision: u64,
+    limits: WorkLimits,
 }
 
 impl Draft {
@@ -44,7 +45,7 @@ impl Draft {
             .and_then(|s| s.to_str())
             .map(sanitise)
             .unwrap_or_else(|| "map".into());
-        Draft::from_grid(&name, loaded.grid)
+        Draft::from_grid(&name, loaded.grid, WorkLimits::DEFAULT)
     }
 
     /// A draft on a text map (`#` obstacle, `.` free, one line per row), as
@@ -53,20 +54,33 @@ impl Draft {
     /// # Errors
     /// The text not being a map, or a world above the default work limits.
     pub fn from_map_text(name: &str, text: &str) -> Result<Draft, SessionError> {
+        Draft::from_map_text_within(name, text, &WorkLimits::DEFAULT)
+    }
+
+    /// [`Draft::from_map_text`], refusing worlds above `limits` (now and as
+    /// via-points are added): a server's ceiling per session.
+    ///
+    /// # Errors
+    /// As [`Draft::from_map_text`].
+    pub fn from_map_text_within(
+        name: &str,
+        text: &str,
+        limits: &WorkLimits,
+    ) -> Result<Draft, SessionError> {
         let grid = Grid::parse_text(text).map_err(|e| SessionError::InvalidEdit {
             message: format!("the map text does not parse: {e}"),
         })?;
-        Draft::from_grid(&sanitise(name), grid)
+        Draft::from_grid(&sanitise(name), grid, *limits)
     }
 
-    fn from_grid(name: &str, grid: Grid) -> Result<Draft, SessionError> {
+    fn from_grid(name: &str, grid: Grid, limits: WorkLimits) -> Result<Draft, SessionError> {
         let tiling =
             Tiling::covering(grid.rows(), grid.cols(), MAP_SIZE.0, MAP_SIZE.1).map_err(|e| {
                 SessionError::InvalidEdit {
                     message: format!("the map cannot be split into 50×50 maps: {e}"),
                 }
             })?;
-        let world = build(&tiling, &grid, &[])?;
+        let world = build(&tiling, &grid, &[], &limits)?;
         let view = world_view(&world);
         Ok(Draft {
             name: name.to_string(),
@@ -76,6 +90,7 @@ impl Draft {
             world,
             view,
             revision: 0,
+            limits,
         })
     }
 
@@ -120,7 +135,7 @@ impl Draft {
             name: name.to_string(),
             cell: at,
         });
-        let world = build(&self.tiling, &self.grid, &placed)?;
+        let world = build(&self.tiling, &self.grid, &placed, &self.limits)?;
         self.view = world_view(&world);
         self.world = world;
         self.placed = placed;
@@ -207,7 +222,12 @@ impl Draft {
 
 /// The world of a draft: the placed via-points, then the linkage
 /// via-points on the shared borders (avoiding the placed cells).
-fn build(tiling: &Tiling, grid: &Grid, placed: &[PointSpec]) -> Result<World, SessionError> {
+fn build(
+    tiling: &Tiling,
+    grid: &Grid,
+    placed: &[PointSpec],
+    limits: &WorkLimits,
+) -> Result<World, SessionError> {
     let taken: Vec<Cell> = placed.iter().map(|p| p.cell).collect();
     let padded = tiling.pad(grid).map_err(|e| SessionError::InvalidEdit {
         message: e.to_string(),
@@ -220,7 +240,7 @@ fn build(tiling: &Tiling, grid: &Grid, placed: &[PointSpec]) -> Result<World, Se
         &points,
         &[],
         &WorldConfig::PAPER,
-        &WorkLimits::DEFAULT,
+        limits,
     )?)
 }
 

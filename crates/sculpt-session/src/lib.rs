@@ -10,6 +10,25 @@
 //! gives it again. [`Session::snapshot`] is the whole state by via-point
 //! names, as the browser advisor draws it.
 //!
+//! # What is exact
+//!
+//! - Undo and redo are exact: the state after them is bit for bit the state
+//!   a fresh session reaches by giving the advice still in effect (tested
+//!   by a property test). The first step, every 16th and the last 16 keep a
+//!   checkpoint of the learner; undoing further back replays the steps from
+//!   the nearest checkpoint, which is deterministic.
+//! - A saved session ([`Session::to_ron`]) replays, through the same
+//!   `Replayer`, to the same route and the same `Q` and user rewards bit for
+//!   bit; its expectations record what held when it was saved.
+//! - Convergence is the scenario's: every step ends with a `Converge` (or
+//!   `Explore`) run to the scenario's tolerance or its sweep budget, and
+//!   [`LearningView::converged`] says which.
+//! - "Neutralised by the bound" ([`LearningView::neutralised`]) is a
+//!   definition, not an estimate: a pair with a positive bias whose state's
+//!   greedy action is another one, under a bounded reward model. The loop
+//!   it would have closed is the greedy route from its target, when the
+//!   recommendation was given, back to its state (the paper's Figure 3).
+//!
 //! A [`Draft`] is a world still being laid out (a map with automatic
 //! linkage via-points, to which a person adds via-points), before a start
 //! and a target make it a scenario.
@@ -42,5 +61,5 @@ mod view;
 
 pub use crate::draft::Draft;
 pub use crate::error::SessionError;
-pub use crate::session::{Opening, Session, SessionLimits};
+pub use crate::session::{MAX_CURVE_POINTS, MAX_CURVES, Opening, Session, SessionLimits};
 pub use crate::view::*;

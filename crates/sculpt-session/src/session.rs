@@ -57,6 +57,41 @@ enum Action {
 const SPARSE: usize = 16;
 const RECENT: usize = 16;
 
+/// Curves of advised pairs a snapshot carries (the most recently advised).
+pub const MAX_CURVES: usize = 24;
+/// Points per curve a snapshot carries at most.
+pub const MAX_CURVE_POINTS: usize = 200;
+
+/// Keeps every k-th point of a curve (and its last) so that at most
+/// [`MAX_CURVE_POINTS`] remain.
+fn thin(c: CurveView) -> CurveView {
+    let n = c.sweeps.len();
+    if n <= MAX_CURVE_POINTS {
+        return c;
+    }
+    let k = n.div_ceil(MAX_CURVE_POINTS - 1);
+    let keep = |i: usize| i % k == 0 || i == n - 1;
+    let pick = |v: &[f64]| -> Vec<f64> {
+        v.iter()
+            .enumerate()
+            .filter(|&(i, _)| keep(i))
+            .map(|(_, &x)| x)
+            .collect()
+    };
+    CurveView {
+        sweeps: c
+            .sweeps
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| keep(i))
+            .map(|(_, &x)| x)
+            .collect(),
+        user_reward: pick(&c.user_reward),
+        q: pick(&c.q),
+        ..c
+    }
+}
+
 /// An exploration request runs as at most this many `Explore` steps, with
 /// progress after each.
 const EXPLORE_CHUNKS: usize = 20;
@@ -223,6 +258,20 @@ impl<'s> Session<'s> {
         episodes: usize,
         progress: &mut dyn FnMut(usize, usize),
     ) -> Result<(), SessionError> {
+        self.explore_with_routes(episodes, &mut |done, of, _| progress(done, of))
+    }
+
+    /// [`Session::explore`], passing also the greedy route after each chunk
+    /// (`None` before the first), so a front end can draw the route as P is
+    /// learnt.
+    ///
+    /// # Errors
+    /// As [`Session::explore`].
+    pub fn explore_with_routes(
+        &mut self,
+        episodes: usize,
+        progress: &mut dyn FnMut(usize, usize, Option<&RouteView>),
+    ) -> Result<(), SessionError> {
         if !self.probabilities_learnt() {
             return Err(SessionError::NothingToExplore);
         }
@@ -241,7 +290,7 @@ impl<'s> Session<'s> {
         let chunk = episodes.div_ceil(EXPLORE_CHUNKS);
         let mut replayer = self.current.clone();
         let (mut steps, mut done, mut phase) = (Vec::new(), 0, None);
-        progress(0, episodes);
+        progress(0, episodes, None);
         while done < episodes {
             let n = chunk.min(episodes - done);
             done += n;
@@ -251,9 +300,12 @@ impl<'s> Session<'s> {
                 format!("{label}-{}", steps.len() + 1)
             };
             let step = Step::Explore(n, part);
-            phase = replayer.step(&step).map_err(|e| self.refused(e, None))?;
+            let chunk_phase = replayer.step(&step).map_err(|e| self.refused(e, None))?;
             steps.push(step);
-            progress(done, episodes);
+            if let Some(p) = &chunk_phase {
+                progress(done, episodes, Some(&route_view(self.scenario, p)));
+            }
+            phase = chunk_phase;
         }
         let phase = phase.expect("at least one episode");
         self.commit(Action::Explore(episodes), steps, replayer, phase, None);
@@ -682,7 +734,10 @@ impl<'s> Session<'s> {
             .collect()
     }
 
-    /// The per-sweep history of every tracked (advised) pair.
+    /// The per-sweep history of the advised pairs: the last
+    /// [`MAX_CURVES`] advised, each thinned to at most
+    /// [`MAX_CURVE_POINTS`] points (every k-th row, the last always kept),
+    /// so that a snapshot stays small however long the session.
     fn curves(&self) -> Vec<CurveView> {
         let learner = self.current.learner();
         let graph = &self.scenario.graph;
@@ -709,7 +764,12 @@ impl<'s> Session<'s> {
             curve.user_reward.push(row.user_reward);
             curve.q.push(row.q);
         }
-        by_pair.into_iter().map(|(_, c)| c).collect()
+        let skip = by_pair.len().saturating_sub(MAX_CURVES);
+        by_pair
+            .into_iter()
+            .skip(skip)
+            .map(|(_, c)| thin(c))
+            .collect()
     }
 
     fn timeline_view(&self) -> TimelineView {

@@ -1,6 +1,3 @@
-//! (Advisor engineers: the API contract, the `{API_SPEC}` of your brief, is in
-//! crates/sculpt-session/CONTRACT.md — read it first.)
-//!
 //! What a session looks like from outside: plain data with serde and JSON
 //! Schema derives, by via-point names (never internal indices). The HTTP
 //! API of `sculpt-advisor` sends these as JSON; `docs/advisor.md` documents
@@ -175,7 +172,9 @@ pub struct LearningView {
     /// take to win.
     pub neutralised: Vec<NeutralisedView>,
     /// The per-sweep history of the advised pairs: the live r_v and Q
-    /// curves (Figures 5 and 6).
+    /// curves (Figures 5 and 6), for the 24 most recently advised pairs,
+    /// each thinned to at most 200 points (every k-th sweep; the last
+    /// always kept).
     pub curves: Vec<CurveView>,
 }
 

@@ -438,3 +438,37 @@ fn a_saved_exploration_replays_exactly() {
         assert_eq!(row.p.to_bits(), p.p.to_bits());
     }
 }
+
+#[test]
+fn curves_stay_small_however_long_the_session() {
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    // Every pair of the world advised once: more pairs than the curves
+    // kept, and thousands of sweeps.
+    let world = s.snapshot(true).world.unwrap();
+    for p in world.pairs.iter().take(40) {
+        s.advise(&pair(&p.from, &p.to)).unwrap();
+    }
+    let l = learning(&s);
+    assert_eq!(l.curves.len(), MAX_CURVES);
+    let last = &world.pairs[39];
+    let newest = l.curves.last().unwrap();
+    assert_eq!((&newest.from, &newest.to), (&last.from, &last.to));
+    for c in &l.curves {
+        assert!(c.sweeps.len() <= MAX_CURVE_POINTS, "{}", c.sweeps.len());
+        assert_eq!(c.sweeps.len(), c.q.len());
+        assert_eq!(
+            *c.sweeps.last().unwrap(),
+            l.sweeps,
+            "the last point is kept"
+        );
+        assert!(c.sweeps.windows(2).all(|w| w[0] < w[1]));
+    }
+    let first = l.curves.first().unwrap();
+    let row = l
+        .pairs
+        .iter()
+        .find(|p| p.from == first.from && p.to == first.to)
+        .unwrap();
+    assert_eq!(*first.q.last().unwrap(), row.q);
+}

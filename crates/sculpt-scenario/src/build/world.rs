@@ -317,10 +317,25 @@ impl Splitting {
 
 /// The work limit: `world.max_memory_gb`, or [`WorkLimits::DEFAULT`].
 fn limits(places: &Places<'_>, max_memory_gb: Option<f64>) -> Result<WorkLimits, ScenarioError> {
+    let ceiling = places.ceiling;
+    let default = ceiling.unwrap_or(WorkLimits::DEFAULT);
     match max_memory_gb {
-        None => Ok(WorkLimits::DEFAULT),
+        None => Ok(default),
+        // A scenario from a client may lower the limit, never raise it: the
+        // server's memory is not the client's to spend.
+        // (The default written as 8.6 GB is 8 GiB = 8.59 GB: 1 % slack.)
+        Some(gb) if ceiling.is_some_and(|c| gb * 1e9 > 1.01 * c.max_bytes as f64) => {
+            let top = default.max_bytes as f64 / 1e9;
+            Err(places.invalid(
+                "world.max_memory_gb",
+                format!(
+                    "max_memory_gb = {gb}: an uploaded scenario cannot raise the work limit above the server's {top:.1} GB"
+                ),
+                "leave max_memory_gb out, or run the scenario from a file with cargo xtask run",
+            ))
+        }
         Some(gb) if gb.is_finite() && gb > 0.0 => Ok(WorkLimits {
-            max_bytes: (gb * 1e9) as u64,
+            max_bytes: ((gb * 1e9) as u64).min(ceiling.map_or(u64::MAX, |c| c.max_bytes)),
         }),
         Some(gb) => Err(places.invalid(
             "world.max_memory_gb",

@@ -1,0 +1,563 @@
+//! Sessions as actors: one thread per session owns its scenario (or draft)
+//! and its [`Session`], takes commands from a bounded channel in the order
+//! they were sent, replies over a oneshot, and publishes events.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
+use std::time::{Duration, Instant};
+
+use axum::http::StatusCode;
+use sculpt_scenario::Scenario;
+use sculpt_session::{AdviceRequest, Draft, Opening, Session, SessionLimits, Snapshot};
+use sculpt_topo::WorkLimits;
+use tokio::sync::{OwnedSemaphorePermit, broadcast, oneshot};
+
+use crate::error::ApiError;
+
+/// What a session is opened from. Paths here are the server's own (the
+/// command line's FILE, the bundled scenarios), never a client's.
+#[derive(Clone, Debug)]
+pub(crate) enum Source {
+    /// A scenario file.
+    ScenarioFile {
+        /// The file.
+        path: PathBuf,
+        /// Fresh or keeping its timeline.
+        opening: Opening,
+    },
+    /// A scenario's text, uploaded.
+    ScenarioText {
+        /// The RON text.
+        text: String,
+        /// Fresh or keeping its timeline.
+        opening: Opening,
+    },
+    /// A map file: a draft.
+    MapFile(PathBuf),
+    /// A text map, uploaded: a draft.
+    MapText {
+        /// Its name.
+        name: String,
+        /// `#` obstacle, `.` free.
+        text: String,
+    },
+}
+
+/// What a command asks of a session.
+#[derive(Clone, Debug)]
+pub(crate) enum Op {
+    /// The current snapshot.
+    Snapshot,
+    /// A recommendation.
+    Advise(AdviceRequest),
+    /// Undo the last step.
+    Undo,
+    /// Redo the last step undone.
+    Redo,
+    /// Episodes of exploration.
+    Explore(usize),
+    /// A via-point added to a draft.
+    AddViaPoint {
+        /// Its name.
+        name: String,
+        /// Its global cell.
+        cell: [usize; 2],
+    },
+    /// A draft's task: it becomes a learning session.
+    SetTask {
+        /// The start via-point.
+        start: String,
+        /// The target via-point.
+        target: String,
+    },
+    /// The session as a scenario file.
+    Scenario,
+}
+
+/// A session's answer.
+#[derive(Debug)]
+pub(crate) enum Output {
+    /// A snapshot as JSON.
+    Snapshot(String),
+    /// The session as RON, with the scenario's name.
+    Ron {
+        /// The scenario's name.
+        name: String,
+        /// The RON text.
+        text: String,
+    },
+}
+
+/// The oneshot a command is answered on.
+pub(crate) type ReplyTx = oneshot::Sender<Result<Output, ApiError>>;
+
+/// One command.
+pub(crate) struct Command {
+    /// What to do.
+    pub(crate) op: Op,
+    /// Whether a snapshot in the answer carries the world.
+    pub(crate) world: bool,
+    /// Where the answer goes.
+    pub(crate) reply: ReplyTx,
+}
+
+/// An event for the session's SSE subscribers: the event name and its
+/// JSON data.
+#[derive(Clone, Debug)]
+pub(crate) struct Event {
+    /// `snapshot` or `progress`.
+    pub(crate) name: &'static str,
+    /// JSON.
+    pub(crate) data: Arc<str>,
+}
+
+/// How the rest of the server reaches a session's actor.
+#[derive(Clone, Debug)]
+pub(crate) struct Handle {
+    commands: SyncSender<Command>,
+    events: broadcast::Sender<Event>,
+    revision: Arc<AtomicU64>,
+}
+
+/// What an opened session's first answer holds.
+#[derive(Debug)]
+pub(crate) struct Opened {
+    /// The handle.
+    pub(crate) handle: Handle,
+    /// Its name.
+    pub(crate) name: String,
+    /// The first snapshot, with the world, as JSON.
+    pub(crate) snapshot: String,
+}
+
+impl Handle {
+    /// Queues a command; `busy` when the queue is full, `unknown_session`
+    /// when the actor has ended.
+    pub(crate) fn send(&self, id: &str, command: Command) -> Result<(), ApiError> {
+        self.commands.try_send(command).map_err(|e| match e {
+            TrySendError::Full(_) => ApiError::busy(&format!("session {id:?}")),
+            TrySendError::Disconnected(_) => ApiError::unknown_session(id),
+        })
+    }
+
+    /// A new subscriber to the session's events.
+    pub(crate) fn subscribe(&self) -> broadcast::Receiver<Event> {
+        self.events.subscribe()
+    }
+
+    /// The revision of the last change.
+    pub(crate) fn revision(&self) -> u64 {
+        self.revision.load(Ordering::Relaxed)
+    }
+}
+
+/// Starts a session's thread and waits (without blocking a runtime thread:
+/// the caller awaits the returned receiver) for it to open.
+pub(crate) fn spawn(
+    id: &str,
+    source: Source,
+    queue_capacity: usize,
+    world_limits: WorkLimits,
+    permit: OwnedSemaphorePermit,
+) -> Result<oneshot::Receiver<Result<Opened, ApiError>>, ApiError> {
+    let (commands, rx) = sync_channel(queue_capacity.max(1));
+    let (events, _) = broadcast::channel(64);
+    let revision = Arc::new(AtomicU64::new(0));
+    let handle = Handle {
+        commands,
+        events: events.clone(),
+        revision: revision.clone(),
+    };
+    let (tx, ready_rx) = oneshot::channel();
+    let ready_tx = ReadyTx {
+        tx,
+        _permit: permit,
+    };
+    let actor = Actor {
+        rx,
+        events,
+        revision,
+        limits: SessionLimits::default(),
+        world_limits,
+    };
+    std::thread::Builder::new()
+        .name(format!("sculpt-session-{id}"))
+        .stack_size(16 << 20)
+        .spawn(move || actor.run(source, handle, ready_tx))
+        .map_err(|e| ApiError::internal(format!("cannot start a session thread: {e}")))?;
+    Ok(ready_rx)
+}
+
+/// Where the opening is answered, holding the server's permit to open a
+/// session until then.
+pub(crate) struct ReadyTx {
+    tx: oneshot::Sender<Result<Opened, ApiError>>,
+    _permit: OwnedSemaphorePermit,
+}
+
+impl ReadyTx {
+    /// Answers the opening and gives the permit back; `false` when nobody
+    /// waits for the answer any more.
+    fn send(self, result: Result<Opened, ApiError>) -> Result<(), ()> {
+        self.tx.send(result).map_err(drop)
+    }
+}
+
+/// The actor's state besides the session.
+struct Actor {
+    rx: Receiver<Command>,
+    events: broadcast::Sender<Event>,
+    revision: Arc<AtomicU64>,
+    limits: SessionLimits,
+    /// The ceiling on an uploaded world's work.
+    world_limits: WorkLimits,
+}
+
+/// Serialises a snapshot (a failure is the server's bug), into a buffer
+/// of the size of the last one, so that a large snapshot is not copied
+/// again and again as its buffer grows.
+fn json(snapshot: &Snapshot) -> Result<String, ApiError> {
+    thread_local! {
+        static LAST: std::cell::Cell<usize> = const { std::cell::Cell::new(4096) };
+    }
+    let mut buffer = Vec::with_capacity(LAST.get() + LAST.get() / 8);
+    serde_json::to_writer(&mut buffer, snapshot)
+        .map_err(|e| ApiError::internal(format!("cannot write the snapshot as JSON: {e}")))?;
+    LAST.set(buffer.len());
+    String::from_utf8(buffer)
+        .map_err(|e| ApiError::internal(format!("the snapshot's JSON is not UTF-8: {e}")))
+}
+
+/// A scenario's refusal as a client error.
+fn scenario_error(error: sculpt_scenario::ScenarioError) -> ApiError {
+    ApiError::from(sculpt_session::SessionError::from(error))
+}
+
+/// What a panic says, if it says anything.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic".into())
+}
+
+impl Actor {
+    /// The thread: open, answer the opening, then serve commands until
+    /// every handle is gone (the session was closed or the server stopped).
+    fn run(self, source: Source, handle: Handle, ready: ReadyTx) {
+        let opened = catch_unwind(AssertUnwindSafe(|| self.open(source, handle, ready)));
+        if let Err(payload) = opened {
+            // The opening's or a command's reply sender is gone with the
+            // panic; its receiver sees a closed channel.
+            eprintln!(
+                "sculpt-advisor: a session thread failed: {}",
+                panic_message(&*payload)
+            );
+        }
+    }
+
+    fn open(&self, source: Source, handle: Handle, ready: ReadyTx) {
+        match source {
+            Source::ScenarioFile { path, opening } => match Scenario::load(&path) {
+                Ok(scenario) => self.serve_scenario(&scenario, opening, handle, ready),
+                Err(e) => {
+                    let _ = ready.send(Err(scenario_error(e)));
+                }
+            },
+            Source::ScenarioText { text, opening } => {
+                match Scenario::parse_uploaded_within(&text, "uploaded.ron", &self.world_limits) {
+                    Ok(scenario) => self.serve_scenario(&scenario, opening, handle, ready),
+                    Err(e) => {
+                        let _ = ready.send(Err(scenario_error(e)));
+                    }
+                }
+            }
+            Source::MapFile(path) => {
+                let name = path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| "map".into());
+                match Draft::from_map_file(&path) {
+                    Ok(draft) => self.serve_draft(draft, name, handle, ready),
+                    Err(e) => {
+                        let _ = ready.send(Err(e.into()));
+                    }
+                }
+            }
+            Source::MapText { name, text } => {
+                match Draft::from_map_text_within(&name, &text, &self.world_limits) {
+                    Ok(draft) => self.serve_draft(draft, name, handle, ready),
+                    Err(e) => {
+                        let _ = ready.send(Err(e.into()));
+                    }
+                }
+            }
+        }
+    }
+
+    fn serve_scenario(
+        &self,
+        scenario: &Scenario,
+        opening: Opening,
+        handle: Handle,
+        ready: ReadyTx,
+    ) {
+        let mut session = match Session::open(scenario, opening, &self.limits) {
+            Ok(session) => session,
+            Err(e) => {
+                let _ = ready.send(Err(e.into()));
+                return;
+            }
+        };
+        self.revision.store(session.revision(), Ordering::Relaxed);
+        let first = json(&session.snapshot(true)).map(|snapshot| Opened {
+            handle,
+            name: scenario.name.clone(),
+            snapshot,
+        });
+        let failed = first.is_err();
+        if ready.send(first).is_err() || failed {
+            return;
+        }
+        self.session_loop(&mut session);
+    }
+
+    /// Serves commands to a learning session, in the order they arrive.
+    fn session_loop(&self, session: &mut Session<'_>) {
+        while let Ok(Command { op, world, reply }) = self.rx.recv() {
+            let before = session.revision();
+            let outcome = catch_unwind(AssertUnwindSafe(|| self.apply(session, op, world)));
+            let (result, failed) = match outcome {
+                Ok(result) => (result, false),
+                Err(payload) => (
+                    Err(ApiError::internal(format!(
+                        "the session failed: {}",
+                        panic_message(&*payload)
+                    ))),
+                    true,
+                ),
+            };
+            if failed {
+                // Its state may be half-changed: the session ends here.
+                drop(reply.send(result));
+                return;
+            }
+            if session.revision() != before {
+                self.publish_snapshot(|| session.snapshot(false), session.revision());
+            }
+            drop(reply.send(result));
+        }
+    }
+
+    /// One command to a learning session.
+    fn apply(&self, session: &mut Session<'_>, op: Op, world: bool) -> Result<Output, ApiError> {
+        match op {
+            Op::Snapshot => {}
+            Op::Advise(advice) => session.advise(&advice)?,
+            Op::Undo => session.undo()?,
+            Op::Redo => session.redo()?,
+            Op::Explore(episodes) => {
+                let mut progress = Progress::new(&self.events);
+                session.explore(episodes, &mut |done, of| progress.tick(done, of))?;
+            }
+            Op::AddViaPoint { .. } => return Err(ApiError::not_a_draft("adding a via-point")),
+            Op::SetTask { .. } => return Err(ApiError::not_a_draft("choosing the task")),
+            Op::Scenario => {
+                return Ok(Output::Ron {
+                    name: session.scenario().name.clone(),
+                    text: session.to_ron(),
+                });
+            }
+        }
+        json(&session.snapshot(world)).map(Output::Snapshot)
+    }
+
+    /// Publishes a snapshot without the world, if anyone listens.
+    fn publish_snapshot(&self, snapshot: impl FnOnce() -> Snapshot, revision: u64) {
+        self.revision.store(revision, Ordering::Relaxed);
+        if self.events.receiver_count() == 0 {
+            return;
+        }
+        if let Ok(data) = json(&snapshot()) {
+            drop(self.events.send(Event {
+                name: "snapshot",
+                data: data.into(),
+            }));
+        }
+    }
+
+    /// Serves a draft until its task is chosen, then the learning session.
+    fn serve_draft(&self, mut draft: Draft, name: String, handle: Handle, ready: ReadyTx) {
+        self.revision.store(draft.revision(), Ordering::Relaxed);
+        let first = json(&draft.snapshot()).map(|snapshot| Opened {
+            handle,
+            name: name.clone(),
+            snapshot,
+        });
+        let failed = first.is_err();
+        if ready.send(first).is_err() || failed {
+            return;
+        }
+        while let Ok(Command { op, world, reply }) = self.rx.recv() {
+            if let Op::SetTask { start, target } = &op {
+                match self.promote(&draft, &name, start, target) {
+                    Ok(scenario) => match self.open_promoted(&scenario, &draft, world) {
+                        Ok((mut session, output)) => {
+                            drop(reply.send(Ok(output)));
+                            return self.session_loop(&mut session);
+                        }
+                        Err(e) => drop(reply.send(Err(e))),
+                    },
+                    Err(e) => drop(reply.send(Err(e))),
+                }
+                continue;
+            }
+            let before = draft.revision();
+            let outcome = catch_unwind(AssertUnwindSafe(|| draft_apply(&mut draft, op, world)));
+            let Ok(result) = outcome else {
+                drop(reply.send(Err(ApiError::internal("the draft failed"))));
+                return;
+            };
+            if draft.revision() != before {
+                self.publish_snapshot(|| without_world(draft.snapshot()), draft.revision());
+            }
+            drop(reply.send(result));
+        }
+    }
+
+    /// The scenario a draft becomes with its task.
+    fn promote(
+        &self,
+        draft: &Draft,
+        name: &str,
+        start: &str,
+        target: &str,
+    ) -> Result<Scenario, ApiError> {
+        let ron = draft.scenario_ron(start, target)?;
+        Scenario::parse_uploaded_within(&ron, &format!("{name}.ron"), &self.world_limits)
+            .map_err(scenario_error)
+    }
+
+    /// The learning session of a promoted draft, its revision after the
+    /// draft's, and the answer to the command that promoted it.
+    fn open_promoted<'s>(
+        &self,
+        scenario: &'s Scenario,
+        draft: &Draft,
+        world: bool,
+    ) -> Result<(Session<'s>, Output), ApiError> {
+        let mut session = Session::open(scenario, Opening::KeepTimeline, &self.limits)?;
+        session.set_revision(draft.revision() + 1);
+        self.publish_snapshot(|| session.snapshot(false), session.revision());
+        let output = json(&session.snapshot(world)).map(Output::Snapshot)?;
+        Ok((session, output))
+    }
+}
+
+/// A snapshot with its world left out.
+fn without_world(mut snapshot: Snapshot) -> Snapshot {
+    snapshot.world = None;
+    snapshot
+}
+
+/// One command to a draft (its task is handled by [`Actor::serve_draft`]).
+fn draft_apply(draft: &mut Draft, op: Op, world: bool) -> Result<Output, ApiError> {
+    let no_task = || ApiError::from(sculpt_session::SessionError::NoTask);
+    match op {
+        Op::Snapshot => {}
+        Op::AddViaPoint { name, cell } => draft.add_via_point(&name, cell)?,
+        Op::Advise(_) | Op::Undo | Op::Redo | Op::Explore(_) | Op::Scenario => {
+            return Err(no_task());
+        }
+        Op::SetTask { .. } => {
+            return Err(ApiError::new(
+                StatusCode::INTERNAL_SERVER_ERROR,
+                "internal",
+                "a task reached the draft's edits",
+            ));
+        }
+    }
+    let snapshot = draft.snapshot();
+    json(&if world {
+        snapshot
+    } else {
+        without_world(snapshot)
+    })
+    .map(Output::Snapshot)
+}
+
+/// Exploration progress, sent at most every 50 ms (and at the end).
+struct Progress<'a> {
+    events: &'a broadcast::Sender<Event>,
+    last: Option<Instant>,
+}
+
+impl<'a> Progress<'a> {
+    const EVERY: Duration = Duration::from_millis(50);
+
+    fn new(events: &'a broadcast::Sender<Event>) -> Progress<'a> {
+        Progress { events, last: None }
+    }
+
+    fn tick(&mut self, done: usize, of: usize) {
+        let due = self.last.is_none_or(|t| t.elapsed() >= Self::EVERY);
+        if !(due || done >= of) || self.events.receiver_count() == 0 {
+            return;
+        }
+        self.last = Some(Instant::now());
+        let data = serde_json::json!({"what": "explore", "done": done, "of": of}).to_string();
+        drop(self.events.send(Event {
+            name: "progress",
+            data: data.into(),
+        }));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_full_queue_is_busy_and_a_gone_actor_unknown() {
+        let (commands, rx) = sync_channel(1);
+        let (events, _) = broadcast::channel(4);
+        let handle = Handle {
+            commands,
+            events,
+            revision: Arc::new(AtomicU64::new(0)),
+        };
+        let command = || Command {
+            op: Op::Snapshot,
+            world: false,
+            reply: oneshot::channel().0,
+        };
+        assert!(handle.send("s", command()).is_ok());
+        let busy = handle.send("s", command()).unwrap_err();
+        assert_eq!((busy.status.as_u16(), busy.code), (503, "busy"));
+        drop(rx);
+        let gone = handle.send("s", command()).unwrap_err();
+        assert_eq!((gone.status.as_u16(), gone.code), (404, "unknown_session"));
+    }
+
+    #[test]
+    fn progress_is_throttled_but_the_end_is_sent() {
+        let (events, mut rx) = broadcast::channel(1024);
+        let mut progress = Progress::new(&events);
+        for done in 1..=1000 {
+            progress.tick(done, 1000);
+        }
+        let mut seen = Vec::new();
+        while let Ok(event) = rx.try_recv() {
+            seen.push(event.data.to_string());
+        }
+        assert!(seen.len() < 10, "{seen:?}");
+        assert_eq!(
+            seen.last().map(String::as_str),
+            Some(r#"{"done":1000,"of":1000,"what":"explore"}"#)
+        );
+    }
+}

@@ -1,0 +1,198 @@
+//! The errors: [`AdvisorError`] for the server's own API (start, open), and
+//! [`ApiError`], the JSON error every refused request gets.
+
+use axum::http::StatusCode;
+use axum::response::{IntoResponse, Response};
+use schemars::JsonSchema;
+use sculpt_session::SessionError;
+use serde::Serialize;
+
+/// Why the server did not start, or did not open a session for its owner.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum AdvisorError {
+    /// The address could not be bound (in use, not local, no permission).
+    #[error("cannot listen on {addr}: {source}")]
+    Bind {
+        /// The address asked for.
+        addr: std::net::SocketAddr,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// The runtime or a session thread could not be started.
+    #[error("cannot start the server: {0}")]
+    Start(#[source] std::io::Error),
+    /// A file of a kind the advisor does not open.
+    #[error(
+        "{path}: cannot open a file of this kind: expected a scenario (.ron) or a map (.yaml, .yml, .pgm, .txt)"
+    )]
+    UnknownFileKind {
+        /// The file.
+        path: std::path::PathBuf,
+    },
+    /// A session could not be opened; `error` says why, as a client would
+    /// be told.
+    #[error("{0}")]
+    Open(ApiError),
+    /// The server has shut down.
+    #[error("the server has shut down")]
+    ShutDown,
+}
+
+/// A refused request: the HTTP status and the JSON body
+/// `{"error": {"code", "message", "hint"}}`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ApiError {
+    /// The HTTP status (4xx; 503 when busy).
+    pub status: StatusCode,
+    /// A stable machine-readable name, e.g. `unknown_via_point`.
+    pub code: &'static str,
+    /// What is wrong, in words.
+    pub message: String,
+    /// What would be accepted, if there is something to say.
+    pub hint: Option<String>,
+}
+
+impl std::fmt::Display for ApiError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ({}): {}",
+            self.status.as_u16(),
+            self.code,
+            self.message
+        )?;
+        if let Some(hint) = &self.hint {
+            write!(f, " (hint: {hint})")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ApiError {}
+
+/// The JSON body of every error response.
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct ErrorBody {
+    /// The error.
+    pub error: ErrorDetail,
+}
+
+/// The `error` of an [`ErrorBody`].
+#[derive(Clone, Debug, Serialize, JsonSchema)]
+pub struct ErrorDetail {
+    /// A stable machine-readable name: `bad_request`, `forbidden_host`,
+    /// `forbidden_origin`, `not_found`, `unknown_session`,
+    /// `method_not_allowed`, `too_large`, `busy`, `not_a_draft`,
+    /// `unknown_scenario`, or a session error's code (`unknown_via_point`,
+    /// `not_applicable`, `unreachable`, `nothing_to_undo`, …).
+    pub code: String,
+    /// What is wrong, in words.
+    pub message: String,
+    /// What would be accepted, or `null`.
+    pub hint: Option<String>,
+}
+
+impl ApiError {
+    /// An error with no hint.
+    pub fn new(status: StatusCode, code: &'static str, message: impl Into<String>) -> ApiError {
+        ApiError {
+            status,
+            code,
+            message: message.into(),
+            hint: None,
+        }
+    }
+
+    /// The same error with a hint.
+    pub fn with_hint(mut self, hint: impl Into<String>) -> ApiError {
+        self.hint = Some(hint.into());
+        self
+    }
+
+    /// 400 `bad_request`: malformed JSON or a body of the wrong shape.
+    pub fn bad_request(message: impl Into<String>) -> ApiError {
+        ApiError::new(StatusCode::BAD_REQUEST, "bad_request", message)
+    }
+
+    /// 404 `unknown_session`.
+    pub fn unknown_session(id: &str) -> ApiError {
+        ApiError::new(
+            StatusCode::NOT_FOUND,
+            "unknown_session",
+            format!(
+                "there is no session {id:?} (it may have been closed to make room for newer ones)"
+            ),
+        )
+        .with_hint("GET /api/sessions lists the open sessions; POST /api/sessions opens one")
+    }
+
+    /// 503 `busy`.
+    pub fn busy(what: &str) -> ApiError {
+        ApiError::new(
+            StatusCode::SERVICE_UNAVAILABLE,
+            "busy",
+            format!("{what} is busy: too many requests are waiting"),
+        )
+        .with_hint("retry in a moment")
+    }
+
+    /// 409 `not_a_draft`: an edit of the world on a session that already
+    /// has a task.
+    pub fn not_a_draft(what: &str) -> ApiError {
+        ApiError::new(
+            StatusCode::CONFLICT,
+            "not_a_draft",
+            format!(
+                "{what} is only possible on a session opened on a map, before its task is chosen"
+            ),
+        )
+    }
+
+    /// 500 `internal`: a bug of the server (a session thread that failed).
+    pub fn internal(message: impl Into<String>) -> ApiError {
+        ApiError::new(StatusCode::INTERNAL_SERVER_ERROR, "internal", message)
+    }
+
+    /// The body, as serialised.
+    pub fn body(&self) -> ErrorBody {
+        ErrorBody {
+            error: ErrorDetail {
+                code: self.code.to_string(),
+                message: self.message.clone(),
+                hint: self.hint.clone(),
+            },
+        }
+    }
+}
+
+/// The status of a session's refusal: 409 when the session's state is in
+/// the way (nothing to undo or redo, a full timeline, no task yet, nothing
+/// to explore), 422 otherwise (the request names something that does not
+/// work: an unknown via-point, a pair that is not applicable, …).
+pub fn session_status(error: &SessionError) -> StatusCode {
+    match error.code() {
+        "nothing_to_undo" | "nothing_to_redo" | "timeline_full" | "no_task"
+        | "nothing_to_explore" => StatusCode::CONFLICT,
+        _ => StatusCode::UNPROCESSABLE_ENTITY,
+    }
+}
+
+impl From<SessionError> for ApiError {
+    fn from(error: SessionError) -> ApiError {
+        ApiError {
+            status: session_status(&error),
+            code: error.code(),
+            message: error.to_string(),
+            hint: error.hint(),
+        }
+    }
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let mut response = (self.status, axum::Json(self.body())).into_response();
+        crate::routes::no_store(&mut response);
+        response
+    }
+}
