@@ -565,9 +565,10 @@ fn advise_help_shows_its_options() {
 }
 
 /// `advise --port 0` prints the page's URL with the session, and the
-/// session is served there.
+/// session is served there: advice given over the API, the session saved,
+/// and `cargo xtask run` on the saved file replays it to the same route.
 #[test]
-fn advise_serves_the_paper_session_at_the_printed_url() {
+fn advise_serves_the_paper_session_and_its_save_replays_with_run() {
     use std::io::{BufRead, BufReader, Read, Write};
     let mut child = Command::new(env!("CARGO_BIN_EXE_xtask"))
         .args(["advise", "--port", "0"])
@@ -582,16 +583,55 @@ fn advise_serves_the_paper_session_at_the_printed_url() {
     let url = line.trim().to_string();
     let rest = url.strip_prefix("http://127.0.0.1:").expect(&url);
     let (port, id) = rest.split_once("/?session=").expect(&url);
-    let mut stream = std::net::TcpStream::connect(format!("127.0.0.1:{port}")).unwrap();
-    write!(
-        stream,
-        "GET /api/sessions/{id}?world=false HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nConnection: close\r\n\r\n"
-    )
-    .unwrap();
-    let mut response = String::new();
-    stream.read_to_string(&mut response).unwrap();
+    let request = |method: &str, path: &str, body: &str| {
+        let mut stream = std::net::TcpStream::connect(format!("127.0.0.1:{port}")).unwrap();
+        write!(
+            stream,
+            "{method} {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+            body.len()
+        )
+        .unwrap();
+        let mut response = String::new();
+        stream.read_to_string(&mut response).unwrap();
+        response
+    };
+    let first = request("GET", &format!("/api/sessions/{id}?world=false"), "");
+    let advised = [
+        r#"{"pair": ["start", "west-office"]}"#,
+        r#"{"pair": ["hall-w", "start"]}"#,
+    ]
+    .map(|body| {
+        request(
+            "POST",
+            &format!("/api/sessions/{id}/advice?world=false"),
+            body,
+        )
+    });
+    let saved = request("GET", &format!("/api/sessions/{id}/scenario"), "");
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!(response.starts_with("HTTP/1.1 200"), "{response:.300}");
-    assert!(response.contains(r#""name":"paper""#), "{response:.300}");
+    assert!(first.starts_with("HTTP/1.1 200"), "{first:.300}");
+    assert!(first.contains(r#""name":"paper""#), "{first:.300}");
+    for a in &advised {
+        assert!(a.starts_with("HTTP/1.1 200"), "{a:.300}");
+    }
+    assert!(saved.starts_with("HTTP/1.1 200"), "{saved:.300}");
+    let ron = saved.split_once("\r\n\r\n").expect("a body").1;
+    let dir = std::env::temp_dir().join(format!("sculpt-advise-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("saved.ron");
+    std::fs::write(&file, ron).unwrap();
+    let out = xtask(&["run", file.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{text}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("start → west-office → hall-n → hall-e → target"),
+        "route (c) replayed: {text}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -854,10 +854,21 @@
     });
     events.addEventListener('progress', (e) => {
       const p = parse(e);
-      if (p) showProgress(p.done, p.of);
+      if (!p) return;
+      showProgress(p.done, p.of);
+      if (p.route && state.world) drawExploringRoute(p.route);
     });
     events.onopen = () => drawHeader(state.snapshot);
     events.onerror = () => drawHeader(state.snapshot);
+  }
+
+  /** The route after a chunk of exploration, before the step's snapshot. */
+  function drawExploringRoute(route) {
+    const paths = routePaths(route);
+    const drawn = $('route');
+    drawn.setAttribute('d', paths.route);
+    $('route-loop').setAttribute('d', paths.loop);
+    drawn.dataset.exploring = route.states.join(',');
   }
 
   async function explore() {

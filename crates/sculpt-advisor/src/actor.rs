@@ -362,7 +362,9 @@ impl Actor {
             Op::Redo => session.redo()?,
             Op::Explore(episodes) => {
                 let mut progress = Progress::new(&self.events);
-                session.explore(episodes, &mut |done, of| progress.tick(done, of))?;
+                session.explore_with_routes(episodes, &mut |done, of, route| {
+                    progress.tick(done, of, route)
+                })?;
             }
             Op::AddViaPoint { .. } => return Err(ApiError::not_a_draft("adding a via-point")),
             Op::SetTask { .. } => return Err(ApiError::not_a_draft("choosing the task")),
@@ -503,13 +505,16 @@ impl<'a> Progress<'a> {
         Progress { events, last: None }
     }
 
-    fn tick(&mut self, done: usize, of: usize) {
+    /// Sends `done` of `of` and the route after the chunk just explored
+    /// (the page draws it as P is learnt).
+    fn tick(&mut self, done: usize, of: usize, route: Option<&sculpt_session::RouteView>) {
         let due = self.last.is_none_or(|t| t.elapsed() >= Self::EVERY);
         if !(due || done >= of) || self.events.receiver_count() == 0 {
             return;
         }
         self.last = Some(Instant::now());
-        let data = serde_json::json!({"what": "explore", "done": done, "of": of}).to_string();
+        let data = serde_json::json!({"what": "explore", "done": done, "of": of, "route": route})
+            .to_string();
         drop(self.events.send(Event {
             name: "progress",
             data: data.into(),
@@ -548,7 +553,7 @@ mod tests {
         let (events, mut rx) = broadcast::channel(1024);
         let mut progress = Progress::new(&events);
         for done in 1..=1000 {
-            progress.tick(done, 1000);
+            progress.tick(done, 1000, None);
         }
         let mut seen = Vec::new();
         while let Ok(event) = rx.try_recv() {
@@ -557,7 +562,7 @@ mod tests {
         assert!(seen.len() < 10, "{seen:?}");
         assert_eq!(
             seen.last().map(String::as_str),
-            Some(r#"{"done":1000,"of":1000,"what":"explore"}"#)
+            Some(r#"{"done":1000,"of":1000,"route":null,"what":"explore"}"#)
         );
     }
 }

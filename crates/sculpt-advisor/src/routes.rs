@@ -12,7 +12,7 @@ use axum::http::{HeaderMap, HeaderValue, Method, StatusCode, Uri, header};
 use axum::middleware::{Next, from_fn_with_state};
 use axum::response::sse::{Event as SseEvent, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
-use axum::routing::{get, post};
+use axum::routing::{MethodRouter, get, post};
 use tokio_stream::wrappers::BroadcastStream;
 use tokio_stream::{Stream, StreamExt};
 
@@ -51,12 +51,12 @@ pub(crate) fn router(shared: Arc<Shared>) -> Router {
         )
         .route("/api/sessions", get(list).post(create))
         .route(session, get(snapshot))
-        .route(&format!("{session}/advice"), post(advice))
-        .route(&format!("{session}/undo"), post(undo))
-        .route(&format!("{session}/redo"), post(redo))
-        .route(&format!("{session}/explore"), post(explore))
-        .route(&format!("{session}/via-points"), post(via_points))
-        .route(&format!("{session}/task"), post(task))
+        .route(&format!("{session}/advice"), on_post(advice))
+        .route(&format!("{session}/undo"), on_post(|_| Ok(Op::Undo)))
+        .route(&format!("{session}/redo"), on_post(|_| Ok(Op::Redo)))
+        .route(&format!("{session}/explore"), on_post(explore))
+        .route(&format!("{session}/via-points"), on_post(via_point))
+        .route(&format!("{session}/task"), on_post(task))
         .route(&format!("{session}/scenario"), get(scenario))
         .route(&format!("{session}/events"), get(events))
         .fallback(not_found)
@@ -318,88 +318,39 @@ async fn snapshot(
     command(&shared, &id, Op::Snapshot, world).await
 }
 
-/// The common shape of a POST on a session: the id, `?world`, the body.
-async fn post_parts(
-    shared: &Shared,
-    path: IdPath,
-    query: Option<String>,
-    headers: &HeaderMap,
-    body: Body,
-) -> Result<(String, bool, Vec<u8>), ApiError> {
-    let id = session_id(path)?;
-    let world = parse::world_flag(query.as_deref())?;
-    let bytes = body_bytes(shared, headers, body).await?;
-    Ok((id, world, bytes))
+/// A POST on a session: the id, `?world`, the body read within the limit
+/// and made into a command by `op`, then the command's answer.
+fn on_post(op: fn(&[u8]) -> Result<Op, ApiError>) -> MethodRouter<Arc<Shared>> {
+    post(
+        move |State(shared): Shared_,
+              path: IdPath,
+              RawQuery(query): RawQuery,
+              headers: HeaderMap,
+              body: Body| async move {
+            let id = session_id(path)?;
+            let world = parse::world_flag(query.as_deref())?;
+            let bytes = body_bytes(&shared, &headers, body).await?;
+            command(&shared, &id, op(&bytes)?, world).await
+        },
+    )
 }
 
-async fn advice(
-    State(shared): Shared_,
-    path: IdPath,
-    RawQuery(query): RawQuery,
-    headers: HeaderMap,
-    body: Body,
-) -> Result<Response, ApiError> {
-    let (id, world, bytes) = post_parts(&shared, path, query, &headers, body).await?;
-    let advice = parse::advice(&bytes)?;
-    command(&shared, &id, Op::Advise(advice), world).await
+fn advice(bytes: &[u8]) -> Result<Op, ApiError> {
+    parse::advice(bytes).map(Op::Advise)
 }
 
-async fn undo(
-    State(shared): Shared_,
-    path: IdPath,
-    RawQuery(query): RawQuery,
-    headers: HeaderMap,
-    body: Body,
-) -> Result<Response, ApiError> {
-    let (id, world, _) = post_parts(&shared, path, query, &headers, body).await?;
-    command(&shared, &id, Op::Undo, world).await
+fn explore(bytes: &[u8]) -> Result<Op, ApiError> {
+    parse::explore(bytes).map(Op::Explore)
 }
 
-async fn redo(
-    State(shared): Shared_,
-    path: IdPath,
-    RawQuery(query): RawQuery,
-    headers: HeaderMap,
-    body: Body,
-) -> Result<Response, ApiError> {
-    let (id, world, _) = post_parts(&shared, path, query, &headers, body).await?;
-    command(&shared, &id, Op::Redo, world).await
+fn via_point(bytes: &[u8]) -> Result<Op, ApiError> {
+    let (name, cell) = parse::via_point(bytes)?;
+    Ok(Op::AddViaPoint { name, cell })
 }
 
-async fn explore(
-    State(shared): Shared_,
-    path: IdPath,
-    RawQuery(query): RawQuery,
-    headers: HeaderMap,
-    body: Body,
-) -> Result<Response, ApiError> {
-    let (id, world, bytes) = post_parts(&shared, path, query, &headers, body).await?;
-    let episodes = parse::explore(&bytes)?;
-    command(&shared, &id, Op::Explore(episodes), world).await
-}
-
-async fn via_points(
-    State(shared): Shared_,
-    path: IdPath,
-    RawQuery(query): RawQuery,
-    headers: HeaderMap,
-    body: Body,
-) -> Result<Response, ApiError> {
-    let (id, world, bytes) = post_parts(&shared, path, query, &headers, body).await?;
-    let (name, cell) = parse::via_point(&bytes)?;
-    command(&shared, &id, Op::AddViaPoint { name, cell }, world).await
-}
-
-async fn task(
-    State(shared): Shared_,
-    path: IdPath,
-    RawQuery(query): RawQuery,
-    headers: HeaderMap,
-    body: Body,
-) -> Result<Response, ApiError> {
-    let (id, world, bytes) = post_parts(&shared, path, query, &headers, body).await?;
-    let (start, target) = parse::task(&bytes)?;
-    command(&shared, &id, Op::SetTask { start, target }, world).await
+fn task(bytes: &[u8]) -> Result<Op, ApiError> {
+    let (start, target) = parse::task(bytes)?;
+    Ok(Op::SetTask { start, target })
 }
 
 async fn scenario(State(shared): Shared_, path: IdPath) -> Result<Response, ApiError> {

@@ -186,6 +186,11 @@ fn exploration_sends_progress_then_a_snapshot() {
             let progress: Value = serde_json::from_str(&data).unwrap();
             assert_eq!(progress["what"], "explore");
             assert_eq!(progress["of"], 40);
+            if progress["done"].as_u64() > Some(0) {
+                // The route after the chunk just explored.
+                let states = progress["route"]["states"].as_array().unwrap();
+                assert!(!states.is_empty(), "{data}");
+            }
         }
         names.push(name);
         if done {

@@ -40,11 +40,17 @@ impl Draft {
             load_map(path, &LoadOptions::default()).map_err(|e| SessionError::InvalidEdit {
                 message: format!("{}: the map does not load: {e}", path.display()),
             })?;
-        let name = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .map(sanitise)
-            .unwrap_or_else(|| "map".into());
+        // `maps/turtlebot3_world/map.yaml` is called after its folder.
+        let stem = path.file_stem().and_then(|s| s.to_str());
+        let folder = path
+            .parent()
+            .and_then(|p| p.file_name())
+            .and_then(|s| s.to_str());
+        let name = match (stem, folder) {
+            (Some("map"), Some(folder)) => sanitise(folder),
+            (Some(stem), _) => sanitise(stem),
+            (None, _) => "map".into(),
+        };
         Draft::from_grid(&name, loaded.grid, WorkLimits::DEFAULT)
     }
 

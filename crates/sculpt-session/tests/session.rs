@@ -472,3 +472,33 @@ fn curves_stay_small_however_long_the_session() {
         .unwrap();
     assert_eq!(*first.q.last().unwrap(), row.q);
 }
+
+#[test]
+fn a_ros_map_opens_as_a_draft_named_after_its_folder() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/maps/turtlebot3_world/map.yaml"
+    );
+    let mut d = Draft::from_map_file(std::path::Path::new(path)).unwrap();
+    let snap = d.snapshot();
+    assert_eq!(snap.scenario.name, "turtlebot3_world");
+    let world = snap.world.unwrap();
+    // Split into 50×50 maps, linkage via-points on the shared borders.
+    assert!(world.maps.iter().all(|m| m.size == [50, 50]));
+    assert!(world.via_points.iter().all(|v| v.linkage));
+    assert!(!world.via_points.is_empty());
+    let e = Draft::from_map_file(std::path::Path::new("no/such/map.yaml")).unwrap_err();
+    assert!(e.to_string().contains("no/such/map.yaml"), "{e}");
+    // Two via-points placed in free space far apart, and the task between them.
+    let free: Vec<[usize; 2]> = (0..world.rows)
+        .flat_map(|r| (0..world.cols).map(move |c| [r, c]))
+        .filter(|&[r, c]| world.grid[r].as_bytes()[c] == b'.')
+        .collect();
+    let (a, b) = (free[free.len() / 3], free[2 * free.len() / 3]);
+    d.add_via_point("here", a).unwrap();
+    d.add_via_point("there", b).unwrap();
+    let scenario =
+        Scenario::parse_uploaded(&d.scenario_ron("here", "there").unwrap(), "t.ron").unwrap();
+    let s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    assert_eq!(route(&s).first().map(String::as_str), Some("here"));
+}
