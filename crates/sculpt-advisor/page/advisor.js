@@ -858,7 +858,15 @@
       showProgress(p.done, p.of);
       if (p.route && state.world) drawExploringRoute(p.route);
     });
-    events.onopen = () => drawHeader(state.snapshot);
+    events.onopen = () => {
+      drawHeader(state.snapshot);
+      // Changes made before the stream (re)opened are not in it: fetch the
+      // state once (only a newer revision is drawn).
+      const id = state.id;
+      api('GET', sessionPath('?world=false'))
+        .then((snap) => { if (state.id === id) return enqueue(snap, 'event'); })
+        .catch(showError);
+    };
     events.onerror = () => drawHeader(state.snapshot);
   }
 

@@ -5,7 +5,7 @@
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::time::{Duration, Instant};
 
@@ -120,6 +120,9 @@ pub(crate) struct Handle {
     commands: SyncSender<Command>,
     events: broadcast::Sender<Event>,
     revision: Arc<AtomicU64>,
+    /// Set when the session is closed (evicted): its actor answers what is
+    /// queued with `unknown_session` and ends.
+    closed: Arc<AtomicBool>,
 }
 
 /// What an opened session's first answer holds.
@@ -141,6 +144,11 @@ impl Handle {
             TrySendError::Full(_) => ApiError::busy(&format!("session {id:?}")),
             TrySendError::Disconnected(_) => ApiError::unknown_session(id),
         })
+    }
+
+    /// Closes the session: queued commands are refused, the actor ends.
+    pub(crate) fn close(&self) {
+        self.closed.store(true, Ordering::SeqCst);
     }
 
     /// A new subscriber to the session's events.
@@ -166,10 +174,12 @@ pub(crate) fn spawn(
     let (commands, rx) = sync_channel(queue_capacity.max(1));
     let (events, _) = broadcast::channel(64);
     let revision = Arc::new(AtomicU64::new(0));
+    let closed = Arc::new(AtomicBool::new(false));
     let handle = Handle {
         commands,
         events: events.clone(),
         revision: revision.clone(),
+        closed: closed.clone(),
     };
     let (tx, ready_rx) = oneshot::channel();
     let ready_tx = ReadyTx {
@@ -180,6 +190,7 @@ pub(crate) fn spawn(
         rx,
         events,
         revision,
+        closed,
         limits: SessionLimits::default(),
         world_limits,
     };
@@ -211,6 +222,7 @@ struct Actor {
     rx: Receiver<Command>,
     events: broadcast::Sender<Event>,
     revision: Arc<AtomicU64>,
+    closed: Arc<AtomicBool>,
     limits: SessionLimits,
     /// The ceiling on an uploaded world's work.
     world_limits: WorkLimits,
@@ -246,6 +258,21 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 }
 
 impl Actor {
+    /// The next command, unless the session was closed: then whatever is
+    /// queued is refused and the loop ends.
+    fn next(&self) -> Option<Command> {
+        let command = self.rx.recv().ok()?;
+        if !self.closed.load(Ordering::SeqCst) {
+            return Some(command);
+        }
+        let refuse = |c: Command| drop(c.reply.send(Err(ApiError::closed())));
+        refuse(command);
+        while let Ok(c) = self.rx.try_recv() {
+            refuse(c);
+        }
+        None
+    }
+
     /// The thread: open, answer the opening, then serve commands until
     /// every handle is gone (the session was closed or the server stopped).
     fn run(self, source: Source, handle: Handle, ready: ReadyTx) {
@@ -328,7 +355,7 @@ impl Actor {
 
     /// Serves commands to a learning session, in the order they arrive.
     fn session_loop(&self, session: &mut Session<'_>) {
-        while let Ok(Command { op, world, reply }) = self.rx.recv() {
+        while let Some(Command { op, world, reply }) = self.next() {
             let before = session.revision();
             let outcome = catch_unwind(AssertUnwindSafe(|| self.apply(session, op, world)));
             let (result, failed) = match outcome {
@@ -371,7 +398,7 @@ impl Actor {
             Op::Scenario => {
                 return Ok(Output::Ron {
                     name: session.scenario().name.clone(),
-                    text: session.to_ron(),
+                    text: session.to_ron()?,
                 });
             }
         }
@@ -404,7 +431,7 @@ impl Actor {
         if ready.send(first).is_err() || failed {
             return;
         }
-        while let Ok(Command { op, world, reply }) = self.rx.recv() {
+        while let Some(Command { op, world, reply }) = self.next() {
             if let Op::SetTask { start, target } = &op {
                 match self.promote(&draft, &name, start, target) {
                     Ok(scenario) => match self.open_promoted(&scenario, &draft, world) {
@@ -440,7 +467,9 @@ impl Actor {
         target: &str,
     ) -> Result<Scenario, ApiError> {
         let ron = draft.scenario_ron(start, target)?;
-        Scenario::parse_uploaded_within(&ron, &format!("{name}.ron"), &self.world_limits)
+        // The draft's own limits: a map the server's owner opened may be
+        // larger than an upload may.
+        Scenario::parse_uploaded_within(&ron, &format!("{name}.ron"), &draft.limits())
             .map_err(scenario_error)
     }
 
@@ -534,6 +563,7 @@ mod tests {
             commands,
             events,
             revision: Arc::new(AtomicU64::new(0)),
+            closed: Arc::new(AtomicBool::new(false)),
         };
         let command = || Command {
             op: Op::Snapshot,
@@ -546,6 +576,45 @@ mod tests {
         drop(rx);
         let gone = handle.send("s", command()).unwrap_err();
         assert_eq!((gone.status.as_u16(), gone.code), (404, "unknown_session"));
+    }
+
+    #[test]
+    fn a_closed_session_refuses_what_it_has_queued() {
+        let (commands, rx) = sync_channel(4);
+        let (events, _) = broadcast::channel(4);
+        let closed = Arc::new(AtomicBool::new(false));
+        let actor = Actor {
+            rx,
+            events,
+            revision: Arc::new(AtomicU64::new(0)),
+            closed: closed.clone(),
+            limits: SessionLimits::default(),
+            world_limits: WorkLimits::DEFAULT,
+        };
+        let mut replies = Vec::new();
+        for _ in 0..3 {
+            let (reply, answer) = oneshot::channel();
+            commands
+                .try_send(Command {
+                    op: Op::Undo,
+                    world: false,
+                    reply,
+                })
+                .unwrap();
+            replies.push(answer);
+        }
+        // Open: the first command is handed over.
+        assert!(actor.next().is_some());
+        closed.store(true, Ordering::SeqCst);
+        // Closed: the rest are refused, and the loop ends.
+        assert!(actor.next().is_none());
+        for mut answer in replies.into_iter().skip(1) {
+            let refused = answer.try_recv().unwrap().unwrap_err();
+            assert_eq!(
+                (refused.status.as_u16(), refused.code),
+                (404, "unknown_session")
+            );
+        }
     }
 
     #[test]

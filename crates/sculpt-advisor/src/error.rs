@@ -127,6 +127,17 @@ impl ApiError {
         .with_hint("GET /api/sessions lists the open sessions; POST /api/sessions opens one")
     }
 
+    /// 404 `unknown_session`, for a request queued to a session that was
+    /// closed before it ran.
+    pub fn closed() -> ApiError {
+        ApiError::new(
+            StatusCode::NOT_FOUND,
+            "unknown_session",
+            "the session was closed to make room for newer ones before this request ran",
+        )
+        .with_hint("GET /api/sessions lists the open sessions; POST /api/sessions opens one")
+    }
+
     /// 503 `busy`.
     pub fn busy(what: &str) -> ApiError {
         ApiError::new(
@@ -173,7 +184,7 @@ impl ApiError {
 pub fn session_status(error: &SessionError) -> StatusCode {
     match error.code() {
         "nothing_to_undo" | "nothing_to_redo" | "timeline_full" | "no_task"
-        | "nothing_to_explore" => StatusCode::CONFLICT,
+        | "nothing_to_explore" | "not_savable" => StatusCode::CONFLICT,
         _ => StatusCode::UNPROCESSABLE_ENTITY,
     }
 }

@@ -57,8 +57,8 @@ impl Registry {
     }
 
     /// Adds a session; returns the ids of the sessions closed to make room
-    /// (the least recently used). Dropping their handles ends their actors
-    /// once they have answered what they were sent.
+    /// (the least recently used). Their actors end after the command they
+    /// are running; what they have queued is refused.
     pub(crate) fn insert(&mut self, id: String, handle: Handle, name: String) -> Vec<String> {
         let mut evicted = Vec::new();
         while self.sessions.len() >= self.max {
@@ -68,7 +68,11 @@ impl Registry {
                 .min_by_key(|(_, e)| e.used)
                 .map(|(id, _)| id.clone());
             let Some(oldest) = oldest else { break };
-            self.sessions.remove(&oldest);
+            if let Some(entry) = self.sessions.remove(&oldest) {
+                // Its queued commands are answered `unknown_session`, not
+                // run: an evicted session stops working at once.
+                entry.handle.close();
+            }
             evicted.push(oldest);
         }
         let now = self.tick();

@@ -348,6 +348,13 @@ impl<'g> TaskLearner<'g> {
         &self.history
     }
 
+    /// Takes the history recorded so far, leaving it empty; the pairs stay
+    /// tracked. For callers that keep their own (thinned) record of long
+    /// runs: learning is unaffected.
+    pub fn take_history(&mut self) -> Vec<HistoryRow> {
+        std::mem::take(&mut self.history)
+    }
+
     fn record(&mut self, k: PairId) {
         let row = HistoryRow {
             sweep: self.sweeps,

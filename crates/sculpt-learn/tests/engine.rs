@@ -402,3 +402,50 @@ fn executions_to_settle_are_counted_at_the_right_episode() {
     };
     assert_eq!(never.executions_to_reference, None);
 }
+
+/// Taking the history empties it, keeps the pairs tracked, and changes
+/// nothing learnt: the rows after it are the rows a learner that kept its
+/// history records from then on.
+#[test]
+fn taking_the_history_changes_nothing_learnt() {
+    let g = diamond();
+    let task = Task::reach(id(0), id(3));
+    let p = Probabilities::certain(&g);
+    let make = || {
+        let mut l = TaskLearner::new(
+            &g,
+            task.clone(),
+            params(Update::Synchronous),
+            RewardModel::Paper,
+        )
+        .unwrap();
+        l.advise(
+            &Advice::Pair {
+                state: id(0),
+                target: id(2),
+            },
+            &p,
+        )
+        .unwrap();
+        l
+    };
+    let (mut kept, mut taken) = (make(), make());
+    for _ in 0..3 {
+        kept.sweep(&p).unwrap();
+        taken.sweep(&p).unwrap();
+    }
+    let first = taken.take_history();
+    assert_eq!(first, kept.history());
+    assert!(taken.history().is_empty());
+    for _ in 0..4 {
+        kept.sweep(&p).unwrap();
+        taken.sweep(&p).unwrap();
+    }
+    assert_eq!(kept.q_values(), taken.q_values());
+    assert_eq!(taken.history(), &kept.history()[first.len()..]);
+    assert_eq!(
+        taken.history().len(),
+        4,
+        "the advised pair, one row a sweep"
+    );
+}

@@ -183,6 +183,13 @@ impl<'s> Replayer<'s> {
             .unwrap_or_else(|| self.counts.probabilities(&self.scenario.graph))
     }
 
+    /// Takes the learner's per-sweep history of the tracked pairs so far
+    /// ([`sculpt_learn::TaskLearner::take_history`]): a caller that clones
+    /// the replayer often keeps its own record instead of copying it.
+    pub fn take_history(&mut self) -> Vec<sculpt_learn::HistoryRow> {
+        self.learner.take_history()
+    }
+
     /// The advice given so far, in order.
     pub fn advice(&self) -> &[Advice] {
         &self.advice

@@ -34,7 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     session.undo()?;
     show(&session, "undo: route (b) again");
-    let saved = session.to_ron();
+    let saved = session.to_ron()?;
     let replay = Scenario::parse_uploaded(&saved, "saved.ron")?.replay()?;
     eprintln!(
         "saved as {} lines of RON; its replay checks {} expectations: {}",

@@ -149,6 +149,12 @@ impl Draft {
         Ok(())
     }
 
+    /// The work limits its world is built within (and its scenario should
+    /// be parsed within: `Scenario::parse_uploaded_within`).
+    pub fn limits(&self) -> WorkLimits {
+        self.limits
+    }
+
     /// The revision: 0 when opened, one more per via-point placed.
     pub fn revision(&self) -> u64 {
         self.revision
@@ -185,13 +191,10 @@ impl Draft {
     pub fn scenario_ron(&self, start: &str, target: &str) -> Result<String, SessionError> {
         for name in [start, target] {
             if self.world.via_point_id(name).is_err() {
-                return Err(SessionError::UnknownViaPoint {
-                    name: name.to_string(),
-                    known: crate::session::closest(
-                        name,
-                        self.world.via_points().iter().map(|v| &v.name),
-                    ),
-                });
+                return Err(crate::session::unknown(
+                    name,
+                    self.world.via_points().iter().map(|v| &v.name),
+                ));
             }
         }
         if start == target {
@@ -234,6 +237,10 @@ fn build(
     placed: &[PointSpec],
     limits: &WorkLimits,
 ) -> Result<World, SessionError> {
+    // The padded grid alone is counted by the estimate: refuse before
+    // padding a map too large for the limits (a 1 × 4 000 000 text map
+    // pads to 50 × 4 000 000 cells).
+    sculpt_topo::estimate_work(tiling, placed).check(limits)?;
     let taken: Vec<Cell> = placed.iter().map(|p| p.cell).collect();
     let padded = tiling.pad(grid).map_err(|e| SessionError::InvalidEdit {
         message: e.to_string(),

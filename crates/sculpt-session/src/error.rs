@@ -74,6 +74,12 @@ pub enum SessionError {
         /// The limit.
         limit: usize,
     },
+    /// The session cannot be saved as a scenario now.
+    #[error("the session cannot be saved as a scenario now: {reason}")]
+    NotSavable {
+        /// Why the scenario it would write does not load.
+        reason: String,
+    },
     /// A request that needs a task before one is chosen (a session opened
     /// on a map).
     #[error("there is no task yet: choose a start and a target first")]
@@ -121,6 +127,7 @@ impl SessionError {
             SessionError::OutOfRange { .. } => "out_of_range",
             SessionError::TimelineFull { .. } => "timeline_full",
             SessionError::NoTask => "no_task",
+            SessionError::NotSavable { .. } => "not_savable",
             SessionError::InvalidEdit { .. } => "invalid_edit",
             SessionError::Scenario(_) => "invalid_scenario",
             SessionError::Learn(_) => "learning_failed",

@@ -54,12 +54,14 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
+mod curves;
 mod draft;
 mod error;
 mod session;
 mod view;
 
+pub use crate::curves::{MAX_CURVE_POINTS, MAX_CURVES};
 pub use crate::draft::Draft;
 pub use crate::error::SessionError;
-pub use crate::session::{MAX_CURVE_POINTS, MAX_CURVES, Opening, Session, SessionLimits};
+pub use crate::session::{Opening, Session, SessionLimits};
 pub use crate::view::*;

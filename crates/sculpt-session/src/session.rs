@@ -7,6 +7,7 @@ use sculpt_learn::{LearnError, PathEnd};
 use sculpt_scenario::{Check, Expectation, Phase, Replayer, Scenario, Step};
 
 use crate::SessionError;
+use crate::curves::Curves;
 use crate::view::*;
 
 /// How a session starts from its scenario.
@@ -25,8 +26,12 @@ pub enum Opening {
 pub struct SessionLimits {
     /// Timeline steps kept (each keeps a checkpoint of the learner).
     pub max_steps: usize,
-    /// Episodes one exploration request may ask for.
+    /// Episodes one exploration request (or one `Explore` step of a loaded
+    /// timeline) may ask for.
     pub max_episodes: usize,
+    /// The largest sweep budget a scenario may give one step
+    /// (`learning.max_sweeps`, a `Sweeps(n)` step).
+    pub max_sweeps: usize,
 }
 
 impl Default for SessionLimits {
@@ -34,6 +39,7 @@ impl Default for SessionLimits {
         SessionLimits {
             max_steps: 500,
             max_episodes: 100_000,
+            max_sweeps: 100_000,
         }
     }
 }
@@ -57,41 +63,6 @@ enum Action {
 const SPARSE: usize = 16;
 const RECENT: usize = 16;
 
-/// Curves of advised pairs a snapshot carries (the most recently advised).
-pub const MAX_CURVES: usize = 24;
-/// Points per curve a snapshot carries at most.
-pub const MAX_CURVE_POINTS: usize = 200;
-
-/// Keeps every k-th point of a curve (and its last) so that at most
-/// [`MAX_CURVE_POINTS`] remain.
-fn thin(c: CurveView) -> CurveView {
-    let n = c.sweeps.len();
-    if n <= MAX_CURVE_POINTS {
-        return c;
-    }
-    let k = n.div_ceil(MAX_CURVE_POINTS - 1);
-    let keep = |i: usize| i % k == 0 || i == n - 1;
-    let pick = |v: &[f64]| -> Vec<f64> {
-        v.iter()
-            .enumerate()
-            .filter(|&(i, _)| keep(i))
-            .map(|(_, &x)| x)
-            .collect()
-    };
-    CurveView {
-        sweeps: c
-            .sweeps
-            .iter()
-            .enumerate()
-            .filter(|&(i, _)| keep(i))
-            .map(|(_, &x)| x)
-            .collect(),
-        user_reward: pick(&c.user_reward),
-        q: pick(&c.q),
-        ..c
-    }
-}
-
 /// An exploration request runs as at most this many `Explore` steps, with
 /// progress after each.
 const EXPLORE_CHUNKS: usize = 20;
@@ -107,10 +78,19 @@ struct Checkpoint<'s> {
     route: RouteView,
     /// Whether its convergence run met the tolerance.
     converged: bool,
-    /// The replayer after it, if this checkpoint keeps one.
-    replayer: Option<Replayer<'s>>,
+    /// The replayer and the curves after it, if this checkpoint keeps
+    /// them.
+    kept: Option<(Replayer<'s>, Curves)>,
     /// A recommended pair `(s, a^t)` whose target's greedy route, when it
     /// was given, came back to `s`: the loop it would have closed.
+    closes: Option<(PairId, Vec<StateId>)>,
+}
+
+/// An undone step, to redo exactly as it was.
+#[derive(Clone, Debug)]
+struct Undone {
+    action: Action,
+    steps: Vec<Step>,
     closes: Option<(PairId, Vec<StateId>)>,
 }
 
@@ -129,7 +109,9 @@ pub struct Session<'s> {
     current: Replayer<'s>,
     /// Its phase snapshot.
     phase: Phase,
-    redo: Vec<Action>,
+    /// The curves of the advised pairs after the last step.
+    curves: Curves,
+    redo: Vec<Undone>,
     revision: u64,
     world_revision: u64,
     previous_route: Option<RouteView>,
@@ -157,6 +139,7 @@ impl<'s> Session<'s> {
             .enumerate()
             .map(|(i, v)| (v.name.clone(), StateId(i as u32)))
             .collect();
+        check_budgets(scenario, opening, limits)?;
         let mut replayer = Replayer::new(scenario)?;
         replayer.keep_phases(false);
         let placeholder = replayer.snapshot("", false);
@@ -166,6 +149,7 @@ impl<'s> Session<'s> {
             steps: Vec::new(),
             current: replayer.clone(),
             phase: placeholder,
+            curves: Curves::default(),
             redo: Vec::new(),
             revision: 0,
             world_revision: 0,
@@ -175,18 +159,13 @@ impl<'s> Session<'s> {
         };
         let groups = match opening {
             Opening::Fresh => vec![vec![Step::Converge("initial".into())]],
-            Opening::KeepTimeline => groups(&scenario.timeline),
+            Opening::KeepTimeline => fold(groups(&scenario.timeline), limits.max_steps),
         };
+        let mut curves = Curves::default();
         for (g, group) in groups.into_iter().enumerate() {
-            let mut phase = None;
-            for step in &group {
-                let index = scenario.timeline.iter().position(|s| s == step);
-                phase = replayer
-                    .step(step)
-                    .map_err(|e| session.refused(e, index))?
-                    .or(phase);
-            }
-            let phase = phase.expect("every group ends with a phase step");
+            let phase = session
+                .run(&mut replayer, &mut curves, &group, true)?
+                .expect("every group ends with a phase step");
             let action = match (g, group.as_slice()) {
                 (0, _) => Action::Start,
                 (_, [Step::Explore(n, _)]) => Action::Explore(*n),
@@ -201,11 +180,12 @@ impl<'s> Session<'s> {
                 steps: group,
                 route: route_view(scenario, &phase),
                 converged: phase.converged,
-                replayer: None,
+                kept: None,
                 closes: None,
             });
-            session.keep(replayer.clone());
+            session.keep(replayer.clone(), curves.clone());
             session.current = replayer.clone();
+            session.curves = curves.clone();
             session.phase = phase;
         }
         Ok(session)
@@ -233,8 +213,12 @@ impl<'s> Session<'s> {
     /// An unknown via-point, a pair whose action is not applicable, a state
     /// that cannot be reached, a full timeline; the learner refusing.
     pub fn advise(&mut self, request: &AdviceRequest) -> Result<(), SessionError> {
+        self.check_room()?;
         let advice = self.resolve(request)?;
-        self.push(Action::Advise(request.clone(), advice))?;
+        let label = self.label("advice");
+        let steps = vec![Step::Advise(advice), Step::Converge(label)];
+        let closes = self.would_close(&advice);
+        self.give(Action::Advise(request.clone(), advice), steps, closes)?;
         self.redo.clear();
         Ok(())
     }
@@ -289,6 +273,7 @@ impl<'s> Session<'s> {
         // given); the last carries the step's label.
         let chunk = episodes.div_ceil(EXPLORE_CHUNKS);
         let mut replayer = self.current.clone();
+        let mut curves = self.curves.clone();
         let (mut steps, mut done, mut phase) = (Vec::new(), 0, None);
         progress(0, episodes, None);
         while done < episodes {
@@ -300,7 +285,12 @@ impl<'s> Session<'s> {
                 format!("{label}-{}", steps.len() + 1)
             };
             let step = Step::Explore(n, part);
-            let chunk_phase = replayer.step(&step).map_err(|e| self.refused(e, None))?;
+            let chunk_phase = self.run(
+                &mut replayer,
+                &mut curves,
+                std::slice::from_ref(&step),
+                false,
+            )?;
             steps.push(step);
             if let Some(p) = &chunk_phase {
                 progress(done, episodes, Some(&route_view(self.scenario, p)));
@@ -308,7 +298,8 @@ impl<'s> Session<'s> {
             phase = chunk_phase;
         }
         let phase = phase.expect("at least one episode");
-        self.commit(Action::Explore(episodes), steps, replayer, phase, None);
+        let action = Action::Explore(episodes);
+        self.commit(action, steps, (replayer, curves), phase, None);
         self.redo.clear();
         Ok(())
     }
@@ -323,7 +314,11 @@ impl<'s> Session<'s> {
         }
         let route = self.route();
         let undone = self.steps.pop().expect("two steps or more");
-        self.redo.push(undone.action);
+        self.redo.push(Undone {
+            action: undone.action,
+            steps: undone.steps,
+            closes: undone.closes,
+        });
         self.restore()?;
         self.changed(route);
         Ok(())
@@ -334,18 +329,16 @@ impl<'s> Session<'s> {
     /// # Errors
     /// [`SessionError::NothingToRedo`]; the learner refusing.
     pub fn redo(&mut self) -> Result<(), SessionError> {
-        let action = self.redo.pop().ok_or(SessionError::NothingToRedo)?;
-        let result = match &action {
-            Action::Explore(n) => {
-                let mut redo = std::mem::take(&mut self.redo);
-                let result = self.explore(*n, &mut |_, _| {});
-                std::mem::swap(&mut self.redo, &mut redo);
-                result
-            }
-            other => self.push(other.clone()),
-        };
+        let undone = self.redo.pop().ok_or(SessionError::NothingToRedo)?;
+        // The very steps undone, labels included: the state after them is
+        // the state undone, bit for bit.
+        let result = self.give(
+            undone.action.clone(),
+            undone.steps.clone(),
+            undone.closes.clone(),
+        );
         if result.is_err() {
-            self.redo.push(action);
+            self.redo.push(undone);
         }
         result
     }
@@ -394,7 +387,12 @@ impl<'s> Session<'s> {
     /// timeline of the steps in effect, expectations of what holds now:
     /// the route, and where they hold, reaching the target, loop-freedom
     /// and the bounds). `cargo xtask run` replays it to the same route.
-    pub fn to_ron(&self) -> String {
+    ///
+    /// # Errors
+    /// [`SessionError::NotSavable`] when the timeline in effect would not
+    /// load as a scenario (a feature target before any exploration: a
+    /// scenario of it needs an `Explore` step).
+    pub fn to_ron(&self) -> Result<String, SessionError> {
         let timeline: Vec<Step> = self.steps.iter().flat_map(|c| c.steps.clone()).collect();
         let last = &self.phase;
         let mut checks = vec![Check::GreedyPath(last.greedy_path.clone())];
@@ -416,22 +414,52 @@ impl<'s> Session<'s> {
                 check,
             })
             .collect();
-        self.scenario.to_ron(&timeline, &expect)
+        let text = self.scenario.to_ron(&timeline, &expect);
+        // Only what loads back is saved: the scenario's rules apply.
+        let anything = sculpt_topo::WorkLimits {
+            max_bytes: u64::MAX,
+        };
+        Scenario::parse_uploaded_within(&text, "saved.ron", &anything).map_err(|e| {
+            SessionError::NotSavable {
+                reason: e.to_string(),
+            }
+        })?;
+        Ok(text)
     }
 
     // ---- steps ----
 
     /// Keeps `replayer` as the last step's checkpoint, and drops the one
     /// that falls out of the recent window unless it is a sparse one.
-    fn keep(&mut self, replayer: Replayer<'s>) {
+    fn keep(&mut self, replayer: Replayer<'s>, curves: Curves) {
         let n = self.steps.len();
-        self.steps[n - 1].replayer = Some(replayer);
+        self.steps[n - 1].kept = Some((replayer, curves));
         if n > RECENT {
             let old = n - 1 - RECENT;
             if old % SPARSE != 0 {
-                self.steps[old].replayer = None;
+                self.steps[old].kept = None;
             }
         }
+    }
+
+    /// Runs `steps` on `replayer`, moving the learner's history into
+    /// `curves` after each; the last phase. A refused step of a loaded
+    /// timeline (`loaded`) is the learner's error; of a person's step, by
+    /// names.
+    fn run(
+        &self,
+        replayer: &mut Replayer<'s>,
+        curves: &mut Curves,
+        steps: &[Step],
+        loaded: bool,
+    ) -> Result<Option<Phase>, SessionError> {
+        let mut phase = None;
+        for step in steps {
+            let result = replayer.step(step);
+            curves.absorb(&replayer.take_history());
+            phase = result.map_err(|e| self.refused(e, loaded))?.or(phase);
+        }
+        Ok(phase)
     }
 
     /// Makes the last step's state current again: its checkpoint, or the
@@ -440,18 +468,18 @@ impl<'s> Session<'s> {
         let last = self.steps.len() - 1;
         let from = (0..=last)
             .rev()
-            .find(|&i| self.steps[i].replayer.is_some())
+            .find(|&i| self.steps[i].kept.is_some())
             .expect("the first step keeps its checkpoint");
-        let mut replayer = self.steps[from].replayer.clone().expect("found above");
+        let (mut replayer, mut curves) = self.steps[from].kept.clone().expect("found above");
         for i in from + 1..=last {
-            for step in self.steps[i].steps.clone() {
-                replayer.step(&step).map_err(|e| self.refused(e, None))?;
-            }
-            self.steps[i].replayer = Some(replayer.clone());
+            let steps = self.steps[i].steps.clone();
+            self.run(&mut replayer, &mut curves, &steps, true)?;
+            self.steps[i].kept = Some((replayer.clone(), curves.clone()));
         }
         let c = &self.steps[last];
         self.phase = replayer.snapshot(&c.label, c.converged);
         self.current = replayer;
+        self.curves = curves;
         Ok(())
     }
 
@@ -484,25 +512,21 @@ impl<'s> Session<'s> {
         }
     }
 
-    /// Gives an advice step (or a loaded group again) on a copy of the
-    /// current state, and keeps it if the learner accepts it.
-    fn push(&mut self, action: Action) -> Result<(), SessionError> {
+    /// Runs `steps` on a copy of the current state, and keeps the step if
+    /// the learner accepts it.
+    fn give(
+        &mut self,
+        action: Action,
+        steps: Vec<Step>,
+        closes: Option<(PairId, Vec<StateId>)>,
+    ) -> Result<(), SessionError> {
         self.check_room()?;
-        let Action::Advise(_, advice) = &action else {
-            return Err(SessionError::InvalidEdit {
-                message: "only advice and exploration can be redone".into(),
-            });
-        };
-        let label = self.label("advice");
-        let steps = vec![Step::Advise(*advice), Step::Converge(label.clone())];
-        let closes = self.would_close(advice);
         let mut replayer = self.current.clone();
-        let mut phase = None;
-        for step in &steps {
-            phase = replayer.step(step).map_err(|e| self.refused(e, None))?;
-        }
-        let phase = phase.expect("the step list ends with Converge");
-        self.commit(action, steps, replayer, phase, closes);
+        let mut curves = self.curves.clone();
+        let phase = self
+            .run(&mut replayer, &mut curves, &steps, false)?
+            .expect("a step ends with Converge or Explore");
+        self.commit(action, steps, (replayer, curves), phase, closes);
         Ok(())
     }
 
@@ -525,7 +549,7 @@ impl<'s> Session<'s> {
         &mut self,
         action: Action,
         steps: Vec<Step>,
-        replayer: Replayer<'s>,
+        (replayer, curves): (Replayer<'s>, Curves),
         phase: Phase,
         closes: Option<(PairId, Vec<StateId>)>,
     ) {
@@ -536,11 +560,12 @@ impl<'s> Session<'s> {
             steps,
             route: route_view(self.scenario, &phase),
             converged: phase.converged,
-            replayer: None,
+            kept: None,
             closes,
         });
-        self.keep(replayer.clone());
+        self.keep(replayer.clone(), curves.clone());
         self.current = replayer;
+        self.curves = curves;
         self.phase = phase;
         self.changed(route);
     }
@@ -560,10 +585,7 @@ impl<'s> Session<'s> {
         self.index
             .get(name)
             .copied()
-            .ok_or_else(|| SessionError::UnknownViaPoint {
-                name: name.to_string(),
-                known: closest(name, self.index.keys()),
-            })
+            .ok_or_else(|| unknown(name, self.index.keys()))
     }
 
     fn resolve(&self, request: &AdviceRequest) -> Result<Advice, SessionError> {
@@ -618,18 +640,18 @@ impl<'s> Session<'s> {
         }
     }
 
-    /// The learner's refusal, by names; a step of the loaded timeline
-    /// (`index`) is reported at its place in the file.
-    fn refused(&self, e: LearnError, index: Option<usize>) -> SessionError {
+    /// The learner's refusal: of a person's step, by names; of a step of a
+    /// loaded timeline (`loaded`), the learner's error.
+    fn refused(&self, e: LearnError, loaded: bool) -> SessionError {
         let by_name = |s: u32| self.name(StateId(s)).to_string();
         match e {
-            LearnError::Advice(AdviceError::NoPath { from, to }) if index.is_none() => {
+            LearnError::Advice(AdviceError::NoPath { from, to }) if !loaded => {
                 SessionError::Unreachable {
                     state: by_name(to),
                     from: by_name(from),
                 }
             }
-            LearnError::Advice(AdviceError::NotApplicable { state, target }) if index.is_none() => {
+            LearnError::Advice(AdviceError::NotApplicable { state, target }) if !loaded => {
                 self.not_applicable(StateId(state), StateId(target))
             }
             e => SessionError::Learn(e),
@@ -680,7 +702,9 @@ impl<'s> Session<'s> {
             states,
             pairs,
             neutralised: self.neutralised(),
-            curves: self.curves(),
+            curves: self
+                .curves
+                .views(&self.scenario.graph, &|s| self.name(s).to_string()),
         }
     }
 
@@ -734,44 +758,6 @@ impl<'s> Session<'s> {
             .collect()
     }
 
-    /// The per-sweep history of the advised pairs: the last
-    /// [`MAX_CURVES`] advised, each thinned to at most
-    /// [`MAX_CURVE_POINTS`] points (every k-th row, the last always kept),
-    /// so that a snapshot stays small however long the session.
-    fn curves(&self) -> Vec<CurveView> {
-        let learner = self.current.learner();
-        let graph = &self.scenario.graph;
-        let mut by_pair: Vec<(PairId, CurveView)> = Vec::new();
-        for row in learner.history() {
-            let at = match by_pair.iter().position(|(k, _)| *k == row.pair) {
-                Some(i) => i,
-                None => {
-                    by_pair.push((
-                        row.pair,
-                        CurveView {
-                            from: self.name(graph.source(row.pair)).to_string(),
-                            to: self.name(graph.target(row.pair)).to_string(),
-                            sweeps: Vec::new(),
-                            user_reward: Vec::new(),
-                            q: Vec::new(),
-                        },
-                    ));
-                    by_pair.len() - 1
-                }
-            };
-            let curve = &mut by_pair[at].1;
-            curve.sweeps.push(row.sweep);
-            curve.user_reward.push(row.user_reward);
-            curve.q.push(row.q);
-        }
-        let skip = by_pair.len().saturating_sub(MAX_CURVES);
-        by_pair
-            .into_iter()
-            .skip(skip)
-            .map(|(_, c)| thin(c))
-            .collect()
-    }
-
     fn timeline_view(&self) -> TimelineView {
         let step_view = |c: &Checkpoint<'s>| StepView {
             label: c.label.clone(),
@@ -784,9 +770,9 @@ impl<'s> Session<'s> {
                 .redo
                 .iter()
                 .rev()
-                .map(|a| StepView {
-                    label: String::new(),
-                    action: self.action_view(a, &[]),
+                .map(|u| StepView {
+                    label: u.steps.last().map(phase_label).unwrap_or_default(),
+                    action: self.action_view(&u.action, &u.steps),
                     route: None,
                 })
                 .collect(),
@@ -853,6 +839,87 @@ fn groups(timeline: &[Step]) -> Vec<Vec<Step>> {
         groups.push(group);
     }
     groups
+}
+
+/// The label of a phase step.
+fn phase_label(step: &Step) -> String {
+    match step {
+        Step::Converge(l) | Step::Explore(_, l) => l.clone(),
+        _ => String::new(),
+    }
+}
+
+/// At most `max_steps` groups: the first ones folded into one (the start,
+/// which cannot be undone), so that a saved session opens with room.
+fn fold(mut groups: Vec<Vec<Step>>, max_steps: usize) -> Vec<Vec<Step>> {
+    let max = max_steps.max(1);
+    if groups.len() <= max {
+        return groups;
+    }
+    let rest = groups.split_off(groups.len() - (max - 1));
+    let mut first: Vec<Step> = groups.into_iter().flatten().collect();
+    first.shrink_to_fit();
+    let mut folded = vec![first];
+    folded.extend(rest);
+    folded
+}
+
+/// Refuses a scenario whose own budgets exceed the session's limits
+/// (before any learning: an uploaded timeline must not run for hours).
+fn check_budgets(
+    scenario: &Scenario,
+    opening: Opening,
+    limits: &SessionLimits,
+) -> Result<(), SessionError> {
+    let out = |what: &'static str, value: usize, max: usize| SessionError::OutOfRange {
+        what,
+        value: value as u64,
+        expected: format!("at most {max} in a session"),
+    };
+    if scenario.params.max_sweeps > limits.max_sweeps {
+        return Err(out(
+            "learning.max_sweeps",
+            scenario.params.max_sweeps,
+            limits.max_sweeps,
+        ));
+    }
+    if opening == Opening::KeepTimeline {
+        let steps = &scenario.timeline;
+        if steps.len() > 8 * limits.max_steps {
+            return Err(out("timeline steps", steps.len(), 8 * limits.max_steps));
+        }
+        for step in steps {
+            match *step {
+                Step::Explore(n, _) if n > limits.max_episodes => {
+                    return Err(out("Explore episodes", n, limits.max_episodes));
+                }
+                Step::Sweeps(n) if n > limits.max_sweeps => {
+                    return Err(out("Sweeps", n, limits.max_sweeps));
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Names longer than this get no spelling hint (and are shortened in the
+/// message): edit distances over long strings cost too much.
+const HINTED_NAME: usize = 64;
+
+/// The error for an unknown via-point `name`, with the closest known names.
+pub(crate) fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a String>) -> SessionError {
+    if name.chars().count() > HINTED_NAME {
+        let short: String = name.chars().take(HINTED_NAME).collect();
+        return SessionError::UnknownViaPoint {
+            name: format!("{short}…"),
+            known: Vec::new(),
+        };
+    }
+    SessionError::UnknownViaPoint {
+        name: name.to_string(),
+        known: closest(name, known),
+    }
 }
 
 /// Up to three known names closest to `name` (by edit distance), for a

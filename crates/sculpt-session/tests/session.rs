@@ -143,7 +143,7 @@ fn a_saved_session_replays_to_the_same_route_and_numbers() {
     })
     .unwrap();
     s.advise(&pair("hall-w", "start")).unwrap();
-    let ron = s.to_ron();
+    let ron = s.to_ron().unwrap();
     let saved =
         Scenario::parse_uploaded(&ron, "saved.ron").unwrap_or_else(|e| panic!("{e}\n{ron}"));
     let replay = saved.replay().unwrap();
@@ -227,6 +227,7 @@ fn the_timeline_is_bounded() {
     let limits = SessionLimits {
         max_steps: 2,
         max_episodes: 10,
+        max_sweeps: 100_000,
     };
     let mut s = Session::open(&paper, Opening::Fresh, &limits).unwrap();
     s.advise(&pair("start", "west-office")).unwrap();
@@ -426,7 +427,7 @@ fn a_saved_exploration_replays_exactly() {
     s.explore(45, &mut |_, _| calls += 1).unwrap();
     // 45 episodes in chunks of 3: progress before and after each of 15.
     assert_eq!(calls, 16);
-    let ron = s.to_ron();
+    let ron = s.to_ron().unwrap();
     assert_eq!(ron.matches("Explore(").count(), 15, "{ron}");
     let saved = Scenario::parse_uploaded(&ron, "saved.ron").unwrap();
     let replay = saved.replay().unwrap();
@@ -501,4 +502,129 @@ fn a_ros_map_opens_as_a_draft_named_after_its_folder() {
         Scenario::parse_uploaded(&d.scenario_ron("here", "there").unwrap(), "t.ron").unwrap();
     let s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
     assert_eq!(route(&s).first().map(String::as_str), Some("here"));
+}
+
+/// The paper scenario with another timeline, as an upload.
+fn paper_with(timeline: Vec<sculpt_scenario::Step>) -> Scenario {
+    let paper = bundled("paper");
+    let text = paper.to_ron(&timeline, &[]);
+    Scenario::parse_uploaded(&text, "timeline.ron").unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn pair_step(s: &Scenario, f: &str, t: &str) -> sculpt_scenario::Step {
+    let id = |n: &str| sculpt_advice::StateId(s.world.via_point_id(n).unwrap().0);
+    sculpt_scenario::Step::Advise(sculpt_advice::Advice::Pair {
+        state: id(f),
+        target: id(t),
+    })
+}
+
+#[test]
+fn loaded_steps_of_any_shape_are_redone_exactly() {
+    use sculpt_scenario::Step::{Converge, Explore, Sweeps};
+    let paper = bundled("paper");
+    let scenario = paper_with(vec![
+        Converge("a".into()),
+        pair_step(&paper, "start", "west-office"),
+        Sweeps(3),
+        pair_step(&paper, "hall-w", "start"),
+        Converge("b".into()),
+    ]);
+    let mut s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    let before = learning(&s);
+    s.undo().unwrap();
+    assert_eq!(route(&s), A);
+    s.redo().unwrap();
+    assert_eq!(learning(&s).pairs, before.pairs);
+    assert_eq!(learning(&s).curves, before.curves);
+    // An exploration step of a loaded timeline is redone as it was, not
+    // as a new exploration of as many episodes.
+    let learnt = bundled("learnt-p");
+    let text = learnt.to_ron(&[Converge("a".into()), Explore(37, "e".into())], &[]);
+    let scenario = Scenario::parse_uploaded(&text, "e.ron").unwrap();
+    let mut s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    let before = learning(&s);
+    s.undo().unwrap();
+    s.redo().unwrap();
+    assert_eq!(learning(&s).pairs, before.pairs);
+    assert_eq!(learning(&s).executions, before.executions);
+}
+
+#[test]
+fn a_long_timeline_opens_folded_with_room_to_go_on() {
+    use sculpt_scenario::Step::Converge;
+    let paper = bundled("paper");
+    let mut timeline = vec![Converge("a".into())];
+    for i in 0..9 {
+        let (f, t) = PAIRS[i % PAIRS.len()];
+        timeline.push(pair_step(&paper, f, t));
+        timeline.push(Converge(format!("p{i}")));
+    }
+    let scenario = paper_with(timeline);
+    let limits = SessionLimits {
+        max_steps: 4,
+        ..SessionLimits::default()
+    };
+    let full = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    let mut s = Session::open(&scenario, Opening::KeepTimeline, &limits).unwrap();
+    let steps = s.snapshot(false).timeline.steps;
+    assert_eq!(steps.len(), 4, "the first 7 phases folded into the start");
+    assert_eq!(learning(&s).pairs, learning(&full).pairs);
+    // Room: undo, and one more step fits again.
+    s.undo().unwrap();
+    s.advise(&pair("start", "west-office")).unwrap();
+    assert_eq!(
+        s.advise(&pair("start", "west-office")).unwrap_err().code(),
+        "timeline_full"
+    );
+}
+
+#[test]
+fn a_scenarios_budgets_are_held_to_the_sessions_limits() {
+    use sculpt_scenario::Step::{Converge, Sweeps};
+    let paper = bundled("paper");
+    let scenario = paper_with(vec![
+        Converge("a".into()),
+        Sweeps(1_000_000),
+        Converge("b".into()),
+    ]);
+    let e = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap_err();
+    assert_eq!(e.code(), "out_of_range");
+    assert!(e.to_string().contains("Sweeps = 1000000"), "{e}");
+    // Fresh, the timeline is not run: it opens.
+    assert!(Session::open(&scenario, Opening::Fresh, &SessionLimits::default()).is_ok());
+    let text = paper
+        .to_ron(&paper.timeline, &paper.expect)
+        .replace("max_sweeps: 100000", "max_sweeps: 100000000");
+    let greedy = Scenario::parse_uploaded(&text, "budget.ron").unwrap();
+    let e = Session::open(&greedy, Opening::Fresh, &SessionLimits::default()).unwrap_err();
+    assert!(
+        e.to_string().contains("learning.max_sweeps = 100000000"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_session_that_would_not_load_is_not_saved() {
+    // A feature target is learnt by exploring; before any exploration the
+    // scenario it would write has no Explore step and does not load.
+    let feature = bundled("feature-target");
+    let mut s = open(&feature);
+    let e = s.to_ron().unwrap_err();
+    assert_eq!(e.code(), "not_savable");
+    assert!(e.to_string().contains("Explore"), "{e}");
+    s.explore(20, &mut |_, _| {}).unwrap();
+    let saved = s.to_ron().unwrap();
+    assert!(Scenario::parse_uploaded(&saved, "f.ron").is_ok());
+}
+
+#[test]
+fn a_long_unknown_name_gets_no_hint_and_is_shortened() {
+    let paper = bundled("paper");
+    let mut s = open(&paper);
+    let long = "hall-".repeat(10_000);
+    let e = s.advise(&pair("start", &long)).unwrap_err();
+    assert_eq!(e.code(), "unknown_via_point");
+    assert!(e.hint().is_none());
+    assert!(e.to_string().len() < 200, "{}", e.to_string().len());
 }
