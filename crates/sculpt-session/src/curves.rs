@@ -15,12 +15,20 @@ pub const MAX_CURVE_POINTS: usize = 200;
 /// Points a stored curve keeps before it is halved.
 const STORED: usize = 2 * MAX_CURVE_POINTS;
 
-/// One pair's curve as stored.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// One pair's curve as stored: every `stride`-th row (a grid that
+/// doubles its stride whenever it holds more than `STORED` points, so the
+/// points stay evenly spaced), and the latest row.
+#[derive(Clone, Debug, PartialEq)]
 struct Curve {
     sweeps: Vec<usize>,
     user_reward: Vec<f64>,
     q: Vec<f64>,
+    /// Rows between two stored points.
+    stride: usize,
+    /// Rows seen.
+    seen: usize,
+    /// The latest row, when it is not on the grid.
+    tail: Option<(usize, f64, f64)>,
     /// The bias of the last row.
     bias: i64,
     /// When it was last recommended: its bias rose (the order of "most
@@ -28,20 +36,50 @@ struct Curve {
     advised: (usize, usize),
 }
 
+impl Default for Curve {
+    fn default() -> Curve {
+        Curve {
+            sweeps: Vec::new(),
+            user_reward: Vec::new(),
+            q: Vec::new(),
+            stride: 1,
+            seen: 0,
+            tail: None,
+            bias: 0,
+            advised: (0, 0),
+        }
+    }
+}
+
 impl Curve {
     fn push(&mut self, row: &HistoryRow) {
+        let on_grid = self.seen % self.stride == 0;
+        self.seen += 1;
+        if !on_grid {
+            self.tail = Some((row.sweep, row.user_reward, row.q));
+            return;
+        }
+        self.tail = None;
         self.sweeps.push(row.sweep);
         self.user_reward.push(row.user_reward);
         self.q.push(row.q);
         if self.sweeps.len() > STORED {
-            // Every other point, the last kept: the same points whatever
-            // the chunks the rows arrived in.
-            let n = self.sweeps.len();
-            let keep = |i: usize| i % 2 == 0 || i == n - 1;
-            retain(&mut self.sweeps, keep);
-            retain(&mut self.user_reward, keep);
-            retain(&mut self.q, keep);
+            // Every other point: the grid of twice the stride.
+            let even = |i: usize| i % 2 == 0;
+            retain(&mut self.sweeps, even);
+            retain(&mut self.user_reward, even);
+            retain(&mut self.q, even);
+            self.stride *= 2;
         }
+    }
+
+    /// The stored points and the latest row: `(sweep, r_v, Q)`.
+    fn points(&self) -> Vec<(usize, f64, f64)> {
+        let mut points: Vec<(usize, f64, f64)> = (0..self.sweeps.len())
+            .map(|i| (self.sweeps[i], self.user_reward[i], self.q[i]))
+            .collect();
+        points.extend(self.tail);
+        points
     }
 }
 
@@ -100,30 +138,145 @@ impl Curves {
             .into_iter()
             .skip(skip)
             .map(|(k, c)| {
-                let n = c.sweeps.len();
+                let points = c.points();
+                let n = points.len();
                 let stride = n.div_ceil(MAX_CURVE_POINTS.saturating_sub(1).max(1)).max(1);
-                let keep = |i: usize| n <= MAX_CURVE_POINTS || i % stride == 0 || i + 1 == n;
-                let pick = |v: &[f64]| -> Vec<f64> {
-                    v.iter()
-                        .enumerate()
-                        .filter(|&(i, _)| keep(i))
-                        .map(|(_, &x)| x)
-                        .collect()
-                };
+                let shown: Vec<&(usize, f64, f64)> = points
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, _)| n <= MAX_CURVE_POINTS || i % stride == 0 || i + 1 == n)
+                    .map(|(_, p)| p)
+                    .collect();
                 CurveView {
                     from: name(graph.source(*k)),
                     to: name(graph.target(*k)),
-                    sweeps: c
-                        .sweeps
-                        .iter()
-                        .enumerate()
-                        .filter(|&(i, _)| keep(i))
-                        .map(|(_, &x)| x)
-                        .collect(),
-                    user_reward: pick(&c.user_reward),
-                    q: pick(&c.q),
+                    sweeps: shown.iter().map(|p| p.0).collect(),
+                    user_reward: shown.iter().map(|p| p.1).collect(),
+                    q: shown.iter().map(|p| p.2).collect(),
                 }
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sculpt_advice::StateId;
+
+    /// `0 → {1, 2}`: pairs 0 and 1 at state 0.
+    fn graph() -> Graph {
+        Graph::from_adjacency(&[vec![1, 2], vec![], vec![]]).unwrap()
+    }
+
+    fn row(sweep: usize, pair: u32, bias: i64) -> HistoryRow {
+        HistoryRow {
+            sweep,
+            pair: PairId(pair),
+            user_reward: sweep as f64 / 1000.0,
+            q: 1.0 - sweep as f64 / 1000.0,
+            bias,
+        }
+    }
+
+    fn name(s: StateId) -> String {
+        format!("s{}", s.0)
+    }
+
+    #[test]
+    fn a_curve_is_kept_whole_up_to_its_store_then_halved() {
+        let mut c = Curves::default();
+        let rows: Vec<HistoryRow> = (0..STORED).map(|s| row(s, 0, 1)).collect();
+        c.absorb(&rows);
+        assert_eq!(
+            c.pairs[0].1.sweeps.len(),
+            STORED,
+            "nothing dropped up to the store"
+        );
+        c.absorb(&[row(STORED, 0, 1)]);
+        let curve = &c.pairs[0].1;
+        // One more row: every other point of the 401 (the new one is on
+        // the grid of stride 2).
+        assert_eq!(curve.sweeps.len(), STORED / 2 + 1);
+        assert_eq!(curve.sweeps[..3], [0, 2, 4]);
+        assert_eq!(*curve.sweeps.last().unwrap(), STORED);
+        assert_eq!(curve.stride, 2);
+        assert_eq!(curve.q.len(), curve.sweeps.len());
+        assert_eq!(curve.user_reward[1], 0.002);
+        // The next row is off the grid: kept as the tail, shown last.
+        c.absorb(&[row(STORED + 1, 0, 1)]);
+        assert_eq!(c.pairs[0].1.sweeps.len(), STORED / 2 + 1);
+        let points = c.pairs[0].1.points();
+        assert_eq!(points.last().unwrap().0, STORED + 1);
+    }
+
+    #[test]
+    fn the_points_do_not_depend_on_how_rows_arrive() {
+        let rows: Vec<HistoryRow> = (0..5000).map(|s| row(s, 0, 1)).collect();
+        let mut whole = Curves::default();
+        whole.absorb(&rows);
+        let mut chunked = Curves::default();
+        for chunk in rows.chunks(7) {
+            chunked.absorb(chunk);
+        }
+        assert_eq!(whole, chunked);
+    }
+
+    #[test]
+    fn a_view_has_at_most_its_points_evenly_and_the_last() {
+        let mut c = Curves::default();
+        let rows: Vec<HistoryRow> = (0..3000).map(|s| row(s, 0, 1)).collect();
+        c.absorb(&rows);
+        let v = &c.views(&graph(), &name)[0];
+        assert!(v.sweeps.len() <= MAX_CURVE_POINTS, "{}", v.sweeps.len());
+        assert!(v.sweeps.len() >= MAX_CURVE_POINTS / 2, "{}", v.sweeps.len());
+        assert_eq!(v.sweeps[0], 0);
+        assert_eq!(*v.sweeps.last().unwrap(), 2999);
+        let gaps: Vec<usize> = v.sweeps.windows(2).map(|w| w[1] - w[0]).collect();
+        let inner = &gaps[..gaps.len() - 1];
+        let (lo, hi) = (inner.iter().min().unwrap(), inner.iter().max().unwrap());
+        assert_eq!(lo, hi, "evenly spaced but for the last: {gaps:?}");
+        assert_eq!((v.from.as_str(), v.to.as_str()), ("s0", "s1"));
+        for (i, &s) in v.sweeps.iter().enumerate() {
+            assert_eq!(v.q[i], 1.0 - s as f64 / 1000.0);
+            assert_eq!(v.user_reward[i], s as f64 / 1000.0);
+        }
+        // A short curve is shown whole.
+        let mut short = Curves::default();
+        short.absorb(&rows[..MAX_CURVE_POINTS]);
+        assert_eq!(
+            short.views(&graph(), &name)[0].sweeps.len(),
+            MAX_CURVE_POINTS
+        );
+    }
+
+    #[test]
+    fn the_most_recently_recommended_come_last_and_the_oldest_go() {
+        let mut c = Curves::default();
+        // Pair 0 recommended at sweep 0, pair 1 at sweep 5 (pair 0's bias
+        // falls then: discouraged, not recommended), pair 0 again at 9.
+        c.absorb(&[row(0, 0, 1)]);
+        c.absorb(&[row(5, 1, 1), row(5, 0, 0)]);
+        let order = |c: &Curves| -> Vec<String> {
+            c.views(&graph(), &name).into_iter().map(|v| v.to).collect()
+        };
+        assert_eq!(order(&c), ["s1", "s2"]);
+        c.absorb(&[row(9, 0, 2), row(9, 1, 0)]);
+        assert_eq!(order(&c), ["s2", "s1"]);
+        // More pairs than shown: the least recently recommended go.
+        let mut many = Curves::default();
+        for k in 0..(MAX_CURVES as u32 + 3) {
+            many.absorb(&[row(k as usize, k, 1)]);
+        }
+        let views = many.views(&graph_of(MAX_CURVES + 3), &name);
+        assert_eq!(views.len(), MAX_CURVES);
+        assert_eq!(views[0].to, "s4", "pairs 0, 1, 2 dropped");
+    }
+
+    /// `0 → 1, 2, …, n`: n pairs at state 0.
+    fn graph_of(n: usize) -> Graph {
+        let mut adjacency = vec![(1..=n as u32).collect::<Vec<_>>()];
+        adjacency.extend((0..n).map(|_| Vec::new()));
+        Graph::from_adjacency(&adjacency).unwrap()
     }
 }
