@@ -167,7 +167,10 @@
 
   /** Applies a snapshot after those already queued; resolves once drawn. */
   function enqueue(snapshot, source) {
-    const run = state.queue.then(() => applySnapshot(snapshot, source));
+    // A snapshot of the session shown when it was queued: one still queued
+    // from a session the page has left is dropped.
+    const id = state.id;
+    const run = state.queue.then(() => (state.id === id ? applySnapshot(snapshot, source) : false));
     state.queue = run.catch(() => {});
     return run;
   }
