@@ -903,53 +903,19 @@ fn check_budgets(
     Ok(())
 }
 
-/// Names longer than this get no spelling hint (and are shortened in the
-/// message): edit distances over long strings cost too much.
-const HINTED_NAME: usize = 64;
-
-/// The error for an unknown via-point `name`, with the closest known names.
+/// The error for an unknown via-point `name`, with the closest known names
+/// ([`sculpt_topo::closest_names`]); a name too long to be a typo is
+/// shortened in the message.
 pub(crate) fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a String>) -> SessionError {
-    if name.chars().count() > HINTED_NAME {
-        let short: String = name.chars().take(HINTED_NAME).collect();
-        return SessionError::UnknownViaPoint {
-            name: format!("{short}…"),
-            known: Vec::new(),
-        };
-    }
-    SessionError::UnknownViaPoint {
-        name: name.to_string(),
-        known: closest(name, known),
-    }
-}
-
-/// Up to three known names closest to `name` (by edit distance), for a
-/// hint.
-pub(crate) fn closest<'a>(name: &str, known: impl Iterator<Item = &'a String>) -> Vec<String> {
-    let mut scored: Vec<(usize, &String)> = known.map(|k| (distance(name, k), k)).collect();
-    scored.sort();
-    let limit = name.chars().count().max(3) / 2 + 1;
-    scored
+    let known: Vec<String> = sculpt_topo::closest_names(name, known.map(String::as_str))
         .into_iter()
-        .filter(|(d, _)| *d <= limit)
-        .take(3)
-        .map(|(_, k)| k.clone())
-        .collect()
-}
-
-/// Levenshtein distance in characters.
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let next = (row[j] + 1)
-                .min(row[j + 1] + 1)
-                .min(diagonal + usize::from(ca != cb));
-            diagonal = row[j + 1];
-            row[j + 1] = next;
-        }
-    }
-    row[b.len()]
+        .map(str::to_string)
+        .collect();
+    let name = if name.chars().count() > sculpt_topo::HINTED_NAME_LEN {
+        let short: String = name.chars().take(sculpt_topo::HINTED_NAME_LEN).collect();
+        format!("{short}…")
+    } else {
+        name.to_string()
+    };
+    SessionError::UnknownViaPoint { name, known }
 }

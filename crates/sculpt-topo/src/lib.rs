@@ -56,6 +56,6 @@ pub use crate::points::{PointList, PointSpec};
 pub use crate::sim::{ExecutionModel, Outcome, Simulator};
 pub use crate::visibility::{FeatureModel, line_of_sight};
 pub use crate::world::{
-    ActionId, Csr, Edge, Feature, FeatureId, ViaPoint, ViaPointId, World, WorldConfig,
-    auto_linkage, auto_linkage_avoiding,
+    ActionId, Csr, Edge, Feature, FeatureId, HINTED_NAME_LEN, ViaPoint, ViaPointId, World,
+    WorldConfig, auto_linkage, auto_linkage_avoiding, closest_names,
 };

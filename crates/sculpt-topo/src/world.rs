@@ -614,12 +614,28 @@ impl World {
     }
 }
 
-fn unknown<'a>(kind: ItemKind, name: &str, known: impl Iterator<Item = &'a str>) -> TopoError {
-    let known: Vec<&str> = known.collect();
+/// Names longer than this are no typo of a known one: [`closest_names`]
+/// gives them none (an edit distance over a long string costs too much for
+/// a hint).
+pub const HINTED_NAME_LEN: usize = 64;
+
+/// Up to three of `known` (in their order) close to `name`, for a "did you
+/// mean" hint: containing it, contained in it, or within an edit distance
+/// of a third of its length. None for a name over [`HINTED_NAME_LEN`]
+/// characters.
+pub fn closest_names<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
+    if name.chars().count() > HINTED_NAME_LEN {
+        return Vec::new();
+    }
     let near = |k: &str| {
         k.contains(name) || name.contains(k) || edit_distance(k, name) <= (name.len() / 3).max(1)
     };
-    let close: Vec<&str> = known.iter().copied().filter(|k| near(k)).take(3).collect();
+    known.into_iter().filter(|k| near(k)).take(3).collect()
+}
+
+fn unknown<'a>(kind: ItemKind, name: &str, known: impl Iterator<Item = &'a str>) -> TopoError {
+    let known: Vec<&str> = known.collect();
+    let close = closest_names(name, known.iter().copied());
     let hint = if !close.is_empty() {
         format!(
             ", did you mean {}?",
