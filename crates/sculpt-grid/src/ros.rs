@@ -303,152 +303,22 @@ struct Entry<'a> {
     value: Value,
 }
 
+/// What was expected and what was found, for [`GridError::YamlSyntax`].
 type Syntax = (&'static str, String);
 
+/// The message for an indented line outside an unknown key's block.
+const NESTED: &str =
+    "a `key: value` line at the start of the line (nested values are not supported)";
+
+/// The metadata in `src`, the YAML file at `path`, and the line of `image`.
 fn parse_meta(src: &str, path: &Path) -> Result<(RosMapMeta, usize), GridError> {
-    let syntax = |line: usize, (expected, found): Syntax| GridError::YamlSyntax {
-        path: path.to_owned(),
-        line,
-        expected,
-        found,
-    };
-    let mut entries: [Option<Entry<'_>>; 7] = Default::default();
-    let mut in_unknown = false;
-    for (i, raw) in src.split('\n').enumerate() {
-        let line_no = i + 1;
-        let line = raw.strip_suffix('\r').unwrap_or(raw);
-        let body = line.trim_start_matches([' ', '\t']);
-        if body.is_empty() || body.starts_with('#') {
-            continue;
-        }
-        if body.len() != line.len() {
-            if in_unknown {
-                continue;
-            }
-            let expected =
-                "a `key: value` line at the start of the line (nested values are not supported)";
-            return Err(syntax(line_no, (expected, line.trim().to_owned())));
-        }
-        let (key, rest) = split_key(line).map_err(|e| syntax(line_no, e))?;
-        let Some(k) = KEYS.iter().position(|&known| known == key) else {
-            in_unknown = true;
-            continue;
-        };
-        in_unknown = false;
-        if let Some(first) = &entries[k] {
-            return Err(GridError::YamlDuplicateKey {
-                path: path.to_owned(),
-                line: line_no,
-                key: KEYS[k],
-                first_line: first.line,
-            });
-        }
-        let value = parse_value(rest).map_err(|e| syntax(line_no, e))?;
-        let trimmed = rest.trim();
-        let text = if trimmed.starts_with(['"', '\'', '[']) {
-            trimmed
-        } else {
-            strip_comment(rest).trim()
-        };
-        entries[k] = Some(Entry {
-            line: line_no,
-            text,
-            value,
-        });
-    }
-
-    let required = |k: usize| {
-        entries[k]
-            .as_ref()
-            .ok_or_else(|| GridError::YamlMissingKey {
-                path: path.to_owned(),
-                key: KEYS[k],
-            })
-    };
-    let invalid = |k: usize, e: &Entry<'_>, expected: &'static str| GridError::YamlValue {
-        path: path.to_owned(),
-        line: e.line,
-        key: KEYS[k],
-        expected,
-        found: if e.text.is_empty() {
-            "(nothing)".to_owned()
-        } else {
-            e.text.to_owned()
-        },
-    };
-
-    let e = required(IMAGE)?;
-    let image = match &e.value {
-        Value::Scalar(s) if !s.is_empty() => PathBuf::from(s),
-        _ => return Err(invalid(IMAGE, e, "a file name")),
-    };
-    let image_line = e.line;
-    let image = if image.is_absolute() {
-        image
-    } else {
-        let dir = path
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        dir.join(image)
-    };
-
-    let e = required(RESOLUTION)?;
-    let resolution = scalar_number(&e.value)
-        .filter(|r| *r > 0.0)
-        .ok_or_else(|| invalid(RESOLUTION, e, "a finite number > 0"))?;
-
-    let e = required(ORIGIN)?;
-    let origin = match &e.value {
-        Value::Seq(items) if items.len() == 3 => {
-            let mut xs = [0.0; 3];
-            for (x, item) in xs.iter_mut().zip(items) {
-                *x = number(item)
-                    .ok_or_else(|| invalid(ORIGIN, e, "`[x, y, yaw]`, three finite numbers"))?;
-            }
-            xs
-        }
-        _ => return Err(invalid(ORIGIN, e, "`[x, y, yaw]`, three finite numbers")),
-    };
-
-    let e = required(NEGATE)?;
-    let negate = match &e.value {
-        Value::Scalar(s) if s == "0" => false,
-        Value::Scalar(s) if s == "1" => true,
-        Value::Scalar(s) if s.eq_ignore_ascii_case("false") => false,
-        Value::Scalar(s) if s.eq_ignore_ascii_case("true") => true,
-        _ => return Err(invalid(NEGATE, e, "0, 1, true or false")),
-    };
-
-    let threshold = |k: usize| -> Result<(f64, usize), GridError> {
-        let e = required(k)?;
-        let t = scalar_number(&e.value)
-            .filter(|t| (0.0..=1.0).contains(t))
-            .ok_or_else(|| invalid(k, e, "a number from 0 to 1"))?;
-        Ok((t, e.line))
-    };
-    let (occupied_thresh, occupied_line) = threshold(OCCUPIED)?;
-    let (free_thresh, free_line) = threshold(FREE)?;
-    if free_thresh >= occupied_thresh {
-        return Err(GridError::YamlThresholds {
-            path: path.to_owned(),
-            line: free_line,
-            occupied_line,
-            free: free_thresh,
-            occupied: occupied_thresh,
-        });
-    }
-
-    let mode = match &entries[MODE] {
-        None => MapMode::Trinary,
-        Some(e) => match &e.value {
-            Value::Scalar(s) if s == "trinary" => MapMode::Trinary,
-            Value::Scalar(s) if s == "scale" => MapMode::Scale,
-            Value::Scalar(s) if s == "raw" => MapMode::Raw,
-            _ => return Err(invalid(MODE, e, "trinary, scale or raw")),
-        },
-    };
-
+    let entries = Entries::read(src, path)?;
+    let (image, image_line) = entries.image()?;
+    let resolution = entries.resolution()?;
+    let origin = entries.origin()?;
+    let negate = entries.negate()?;
+    let (occupied_thresh, free_thresh) = entries.thresholds()?;
+    let mode = entries.mode()?;
     let rule = OccupancyRule {
         mode,
         negate,
@@ -464,6 +334,218 @@ fn parse_meta(src: &str, path: &Path) -> Result<(RosMapMeta, usize), GridError> 
         },
         image_line,
     ))
+}
+
+/// One line of the file, with its `\r` dropped.
+enum Line<'a> {
+    /// Blank, or only a comment.
+    Blank,
+    /// Indented: the line.
+    Indented(&'a str),
+    /// `key: value` with a key the loader does not use.
+    Unknown,
+    /// `key: rest` with the known key `KEYS[k]`.
+    Known(usize, &'a str),
+}
+
+impl Line<'_> {
+    /// Reads the line `raw` (without its `\n`).
+    fn read(raw: &str) -> Result<Line<'_>, Syntax> {
+        let line = raw.strip_suffix('\r').unwrap_or(raw);
+        let body = line.trim_start_matches([' ', '\t']);
+        if body.is_empty() || body.starts_with('#') {
+            return Ok(Line::Blank);
+        }
+        if body.len() != line.len() {
+            return Ok(Line::Indented(line));
+        }
+        let (key, rest) = split_key(line)?;
+        Ok(match KEYS.iter().position(|&known| known == key) {
+            Some(k) => Line::Known(k, rest),
+            None => Line::Unknown,
+        })
+    }
+}
+
+impl<'a> Entry<'a> {
+    /// The entry of line `line`, whose text after the key's `:` is `rest`.
+    fn read(line: usize, rest: &'a str) -> Result<Entry<'a>, Syntax> {
+        let value = parse_value(rest)?;
+        let trimmed = rest.trim();
+        let text = if trimmed.starts_with(['"', '\'', '[']) {
+            trimmed
+        } else {
+            strip_comment(rest).trim()
+        };
+        Ok(Entry { line, text, value })
+    }
+}
+
+/// The known keys' entries of one file, indexed as [`KEYS`].
+struct Entries<'a> {
+    /// The YAML file, for errors and for resolving the image path.
+    path: &'a Path,
+    entries: [Option<Entry<'a>>; 7],
+}
+
+impl<'a> Entries<'a> {
+    /// Reads every line of `src`, the file at `path`.
+    fn read(src: &'a str, path: &'a Path) -> Result<Entries<'a>, GridError> {
+        let syntax = |line: usize, (expected, found): Syntax| GridError::YamlSyntax {
+            path: path.to_owned(),
+            line,
+            expected,
+            found,
+        };
+        let mut entries: [Option<Entry<'_>>; 7] = Default::default();
+        // Whether the last key line had an unknown key, whose nested block
+        // (indented lines) is skipped.
+        let mut in_unknown = false;
+        for (i, raw) in src.split('\n').enumerate() {
+            let line_no = i + 1;
+            match Line::read(raw).map_err(|e| syntax(line_no, e))? {
+                Line::Blank => {}
+                Line::Indented(_) if in_unknown => {}
+                Line::Indented(line) => {
+                    return Err(syntax(line_no, (NESTED, line.trim().to_owned())));
+                }
+                Line::Unknown => in_unknown = true,
+                Line::Known(k, rest) => {
+                    in_unknown = false;
+                    if let Some(first) = &entries[k] {
+                        return Err(GridError::YamlDuplicateKey {
+                            path: path.to_owned(),
+                            line: line_no,
+                            key: KEYS[k],
+                            first_line: first.line,
+                        });
+                    }
+                    entries[k] = Some(Entry::read(line_no, rest).map_err(|e| syntax(line_no, e))?);
+                }
+            }
+        }
+        Ok(Entries { path, entries })
+    }
+
+    /// The entry of the required key `KEYS[k]`.
+    fn required(&self, k: usize) -> Result<&Entry<'a>, GridError> {
+        self.entries[k]
+            .as_ref()
+            .ok_or_else(|| GridError::YamlMissingKey {
+                path: self.path.to_owned(),
+                key: KEYS[k],
+            })
+    }
+
+    /// The error for `e`, the entry of `KEYS[k]`, when its value is not
+    /// `expected`.
+    fn invalid(&self, k: usize, e: &Entry<'_>, expected: &'static str) -> GridError {
+        GridError::YamlValue {
+            path: self.path.to_owned(),
+            line: e.line,
+            key: KEYS[k],
+            expected,
+            found: if e.text.is_empty() {
+                "(nothing)".to_owned()
+            } else {
+                e.text.to_owned()
+            },
+        }
+    }
+
+    /// `image`, resolved against the YAML file's folder, and its line.
+    fn image(&self) -> Result<(PathBuf, usize), GridError> {
+        let e = self.required(IMAGE)?;
+        let image = match &e.value {
+            Value::Scalar(s) if !s.is_empty() => PathBuf::from(s),
+            _ => return Err(self.invalid(IMAGE, e, "a file name")),
+        };
+        let image = if image.is_absolute() {
+            image
+        } else {
+            let dir = self
+                .path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            dir.join(image)
+        };
+        Ok((image, e.line))
+    }
+
+    /// `resolution`.
+    fn resolution(&self) -> Result<f64, GridError> {
+        let e = self.required(RESOLUTION)?;
+        scalar_number(&e.value)
+            .filter(|r| *r > 0.0)
+            .ok_or_else(|| self.invalid(RESOLUTION, e, "a finite number > 0"))
+    }
+
+    /// `origin`.
+    fn origin(&self) -> Result<[f64; 3], GridError> {
+        let e = self.required(ORIGIN)?;
+        let expected = "`[x, y, yaw]`, three finite numbers";
+        match &e.value {
+            Value::Seq(items) if items.len() == 3 => {
+                let mut xs = [0.0; 3];
+                for (x, item) in xs.iter_mut().zip(items) {
+                    *x = number(item).ok_or_else(|| self.invalid(ORIGIN, e, expected))?;
+                }
+                Ok(xs)
+            }
+            _ => Err(self.invalid(ORIGIN, e, expected)),
+        }
+    }
+
+    /// `negate`.
+    fn negate(&self) -> Result<bool, GridError> {
+        let e = self.required(NEGATE)?;
+        match &e.value {
+            Value::Scalar(s) if s == "0" => Ok(false),
+            Value::Scalar(s) if s == "1" => Ok(true),
+            Value::Scalar(s) if s.eq_ignore_ascii_case("false") => Ok(false),
+            Value::Scalar(s) if s.eq_ignore_ascii_case("true") => Ok(true),
+            _ => Err(self.invalid(NEGATE, e, "0, 1, true or false")),
+        }
+    }
+
+    /// The threshold `KEYS[k]` and its line.
+    fn threshold(&self, k: usize) -> Result<(f64, usize), GridError> {
+        let e = self.required(k)?;
+        let t = scalar_number(&e.value)
+            .filter(|t| (0.0..=1.0).contains(t))
+            .ok_or_else(|| self.invalid(k, e, "a number from 0 to 1"))?;
+        Ok((t, e.line))
+    }
+
+    /// `(occupied_thresh, free_thresh)`, free below occupied.
+    fn thresholds(&self) -> Result<(f64, f64), GridError> {
+        let (occupied_thresh, occupied_line) = self.threshold(OCCUPIED)?;
+        let (free_thresh, free_line) = self.threshold(FREE)?;
+        if free_thresh >= occupied_thresh {
+            return Err(GridError::YamlThresholds {
+                path: self.path.to_owned(),
+                line: free_line,
+                occupied_line,
+                free: free_thresh,
+                occupied: occupied_thresh,
+            });
+        }
+        Ok((occupied_thresh, free_thresh))
+    }
+
+    /// `mode`, [`MapMode::Trinary`] when absent.
+    fn mode(&self) -> Result<MapMode, GridError> {
+        match &self.entries[MODE] {
+            None => Ok(MapMode::Trinary),
+            Some(e) => match &e.value {
+                Value::Scalar(s) if s == "trinary" => Ok(MapMode::Trinary),
+                Value::Scalar(s) if s == "scale" => Ok(MapMode::Scale),
+                Value::Scalar(s) if s == "raw" => Ok(MapMode::Raw),
+                _ => Err(self.invalid(MODE, e, "trinary, scale or raw")),
+            },
+        }
+    }
 }
 
 /// A finite number.

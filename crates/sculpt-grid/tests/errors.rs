@@ -599,3 +599,125 @@ fn ros_duplicate_key_and_syntax() {
         "<yaml>:2: expected a `key: value` line, found `this is not yaml`"
     );
 }
+
+/// The full message of every error branch of the metadata parser, and which
+/// error wins when a file has several (the first bad line while reading;
+/// then the keys in the order image, resolution, origin, negate,
+/// occupied_thresh, free_thresh, mode).
+#[test]
+fn ros_meta_error_messages_and_precedence() {
+    const BASE: &str = "image: a.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n\
+                        occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+    let cases: [(String, &str); 22] = [
+        (
+            format!("{BASE}  indented: 1\n"),
+            "<yaml>:7: expected a `key: value` line at the start of the line \
+             (nested values are not supported), found `indented: 1`",
+        ),
+        (
+            format!("{BASE}bad key: 1\n"),
+            "<yaml>:7: expected a key of letters, digits, `_`, `-` and `.`, found `bad key`",
+        ),
+        (
+            format!("{BASE}: 1\n"),
+            "<yaml>:7: expected a key of letters, digits, `_`, `-` and `.`, found ``",
+        ),
+        (
+            format!("{BASE}mode: \"raw\" junk\n"),
+            "<yaml>:7: expected the end of the line or a comment, found `junk`",
+        ),
+        (
+            format!("{BASE}mode: &anchor\n"),
+            "<yaml>:7: expected a plain scalar, a quoted string or a flow sequence \
+             `[a, b, c]`, found `&anchor`",
+        ),
+        (
+            format!("{BASE}mode: [a b\n"),
+            "<yaml>:7: expected `,` or `]` in the sequence (on one line), found ``",
+        ),
+        // A duplicate is reported before its value is read.
+        (
+            format!("{BASE}negate: {{\n"),
+            "<yaml>:7: duplicate key `negate`, first given on line 4",
+        ),
+        // A syntax error on any line comes before a missing key.
+        (
+            "image: a.pgm\nx\n".to_owned(),
+            "<yaml>:2: expected a `key: value` line, found `x`",
+        ),
+        // Unknown keys: their values and nested blocks are skipped, across
+        // blank and comment lines; they may repeat.
+        (
+            format!("x: {{\n\n  # c\n  nested: [\nx: 1\n{BASE}  more: 1\n"),
+            "<yaml>:12: expected a `key: value` line at the start of the line \
+             (nested values are not supported), found `more: 1`",
+        ),
+        (
+            BASE.replace("image: a.pgm", "image:"),
+            "<yaml>:1: invalid `image`: expected a file name, found `(nothing)`",
+        ),
+        (
+            BASE.replace("image: a.pgm", "image: ''  # empty"),
+            "<yaml>:1: invalid `image`: expected a file name, found `''  # empty`",
+        ),
+        (
+            BASE.replace("image: a.pgm", "image: [a.pgm]"),
+            "<yaml>:1: invalid `image`: expected a file name, found `[a.pgm]`",
+        ),
+        (
+            BASE.replace("resolution: 0.05", "resolution: fast # very"),
+            "<yaml>:2: invalid `resolution`: expected a finite number > 0, found `fast`",
+        ),
+        (
+            BASE.replace("origin: [0, 0, 0]", "origin: [0, x, 0]"),
+            "<yaml>:3: invalid `origin`: expected `[x, y, yaw]`, three finite numbers, \
+             found `[0, x, 0]`",
+        ),
+        (
+            BASE.replace("origin: [0, 0, 0]", "origin: 0"),
+            "<yaml>:3: invalid `origin`: expected `[x, y, yaw]`, three finite numbers, \
+             found `0`",
+        ),
+        (
+            BASE.replace("negate: 0", "negate: \"yes\" # no"),
+            "<yaml>:4: invalid `negate`: expected 0, 1, true or false, found `\"yes\" # no`",
+        ),
+        (
+            BASE.replace("free_thresh: 0.196", "free_thresh: [0.1]"),
+            "<yaml>:6: invalid `free_thresh`: expected a number from 0 to 1, found `[0.1]`",
+        ),
+        (
+            format!("{BASE}mode: Raw\n"),
+            "<yaml>:7: invalid `mode`: expected trinary, scale or raw, found `Raw`",
+        ),
+        // Precedence among the keys, whatever the order of the lines.
+        (
+            "mode: x\nfree_thresh: 2\noccupied_thresh: 2\nnegate: 2\norigin: 0\n\
+             resolution: 0\nimage:\n"
+                .to_owned(),
+            "<yaml>:7: invalid `image`: expected a file name, found `(nothing)`",
+        ),
+        (
+            "mode: x\nfree_thresh: 2\noccupied_thresh: 2\nnegate: 2\norigin: 0\n\
+             resolution: 0\n"
+                .to_owned(),
+            "<yaml>: missing required key `image`",
+        ),
+        (
+            "image: a.pgm\nmode: x\nfree_thresh: 0.9\noccupied_thresh: 0.5\nnegate: 1\n\
+             origin: [0, 0, 0]\nresolution: 1\n"
+                .to_owned(),
+            "<yaml>:3: free_thresh 0.9, expected below occupied_thresh 0.5 (line 4)",
+        ),
+        (
+            "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 1\nfree_thresh: 2\n\
+             occupied_thresh: 2\n"
+                .to_owned(),
+            "<yaml>:6: invalid `occupied_thresh`: expected a number from 0 to 1, found `2`",
+        ),
+    ];
+    for (src, message) in cases {
+        let err = RosMapMeta::parse(&src, "<yaml>").unwrap_err();
+        assert_eq!(err.to_string(), message, "{src:?}");
+    }
+}

@@ -327,23 +327,13 @@ impl DirectSolver {
         let SymbolicCholeskyRaw::Supernodal(sn) = sym.raw() else {
             // Not reached (the analysis forces a supernodal factor), but a
             // plain solve is always correct.
-            let mut rhs = Mat::<f64>::zeros(n, k);
-            for (j, &g) in goals.iter().enumerate() {
-                rhs[(self.grid.index(g).expect("goals are validated").get(), j)] = 1.0;
-            }
-            let llt = LltRef::new(sym, &self.l_values);
-            let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(k, self.par));
-            llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), self.par, MemStack::new(&mut mem));
-            return (0..k)
-                .map(|j| (0..n).map(|i| rhs[(i, j)]).collect())
-                .collect();
+            return self.greens_plain(goals);
         };
         let (_, inv) = sym
             .perm()
             .expect("a custom ordering is always stored")
             .arrays();
         let l = SupernodalLltRef::new(sn, &self.l_values);
-        let par = self.par;
         // x in the permuted order, row-major (n × k): measured faster than
         // column-major for the many small supernodes of a 50×50 map.
         let mut x = vec![0.0f64; n * k];
@@ -351,37 +341,92 @@ impl DirectSolver {
         for (j, &g) in goals.iter().enumerate() {
             let p = inv[self.grid.index(g).expect("goals are validated").get()] as usize;
             x[p * k + j] = 1.0;
-            let mut s = self.symbolic.super_of[p] as usize;
-            loop {
-                let node = l.supernode(s);
-                let (start, pattern, val) = (node.start(), node.pattern(), node.val());
-                let size = val.ncols();
-                let mut xm = MatMut::from_row_major_slice_mut(&mut x, n, k);
-                let (top, bot) = val.split_at_row(size);
-                solve_lower_triangular_in_place(
-                    top,
-                    xm.rb_mut().subcols_mut(j, 1).subrows_mut(start, size),
-                    par,
-                );
-                if !pattern.is_empty() {
-                    tmp.resize_with(pattern.len(), 1, |_, _| 0.0);
-                    let x_top = xm.rb().subcols(j, 1).subrows(start, size);
-                    matmul(tmp.as_mut(), Accum::Replace, bot, x_top, 1.0, par);
-                    for (q, &i) in pattern.iter().enumerate() {
-                        xm[(i as usize, j)] -= tmp[(q, 0)];
-                    }
-                }
-                match pattern.first() {
-                    Some(&parent_row) => s = self.symbolic.super_of[parent_row as usize] as usize,
-                    None => break,
-                }
-            }
+            self.forward_path(l, &mut x, k, j, p, &mut tmp);
         }
-        for s in (0..sn.n_supernodes()).rev() {
+        self.back_solve(l, &mut x, k, &mut tmp);
+        // Back to the map's row-major cell order, one vector per goal.
+        (0..k)
+            .map(|c| inv.iter().map(|&p| x[p as usize * k + c]).collect())
+            .collect()
+    }
+
+    /// [`DirectSolver::greens`] with faer's solve of the whole factor, for a
+    /// simplicial factor.
+    fn greens_plain(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
+        let n = self.grid.len();
+        let k = goals.len();
+        let sym = &self.symbolic.symbolic;
+        let mut rhs = Mat::<f64>::zeros(n, k);
+        for (j, &g) in goals.iter().enumerate() {
+            rhs[(self.grid.index(g).expect("goals are validated").get(), j)] = 1.0;
+        }
+        let llt = LltRef::new(sym, &self.l_values);
+        let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(k, self.par));
+        llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), self.par, MemStack::new(&mut mem));
+        (0..k)
+            .map(|j| (0..n).map(|i| rhs[(i, j)]).collect())
+            .collect()
+    }
+
+    /// The forward solve `L y = e_p` of column `j` of `x` (row-major, `k`
+    /// columns, in the permuted order), which holds `e_p`: supernode by
+    /// supernode along the path from `p`'s supernode to the root. `tmp` is
+    /// scratch.
+    fn forward_path(
+        &self,
+        l: SupernodalLltRef<'_, u32, f64>,
+        x: &mut [f64],
+        k: usize,
+        j: usize,
+        p: usize,
+        tmp: &mut Mat<f64>,
+    ) {
+        let n = self.grid.len();
+        let par = self.par;
+        let mut s = self.symbolic.super_of[p] as usize;
+        loop {
             let node = l.supernode(s);
             let (start, pattern, val) = (node.start(), node.pattern(), node.val());
             let size = val.ncols();
-            let mut xm = MatMut::from_row_major_slice_mut(&mut x, n, k);
+            let mut xm = MatMut::from_row_major_slice_mut(x, n, k);
+            let (top, bot) = val.split_at_row(size);
+            solve_lower_triangular_in_place(
+                top,
+                xm.rb_mut().subcols_mut(j, 1).subrows_mut(start, size),
+                par,
+            );
+            if !pattern.is_empty() {
+                tmp.resize_with(pattern.len(), 1, |_, _| 0.0);
+                let x_top = xm.rb().subcols(j, 1).subrows(start, size);
+                matmul(tmp.as_mut(), Accum::Replace, bot, x_top, 1.0, par);
+                for (q, &i) in pattern.iter().enumerate() {
+                    xm[(i as usize, j)] -= tmp[(q, 0)];
+                }
+            }
+            match pattern.first() {
+                Some(&parent_row) => s = self.symbolic.super_of[parent_row as usize] as usize,
+                None => break,
+            }
+        }
+    }
+
+    /// The back solve `Lᵀ x = y` of all `k` columns of `x` (row-major, in
+    /// the permuted order), in place, supernode by supernode from the root.
+    /// `tmp` is scratch.
+    fn back_solve(
+        &self,
+        l: SupernodalLltRef<'_, u32, f64>,
+        x: &mut [f64],
+        k: usize,
+        tmp: &mut Mat<f64>,
+    ) {
+        let n = self.grid.len();
+        let par = self.par;
+        for s in (0..l.symbolic().n_supernodes()).rev() {
+            let node = l.supernode(s);
+            let (start, pattern, val) = (node.start(), node.pattern(), node.val());
+            let size = val.ncols();
+            let mut xm = MatMut::from_row_major_slice_mut(x, n, k);
             let (top, bot) = val.split_at_row(size);
             if !pattern.is_empty() {
                 tmp.resize_with(pattern.len(), k, |_, _| 0.0);
@@ -401,10 +446,6 @@ impl DirectSolver {
             }
             solve_upper_triangular_in_place(top.transpose(), xm.subrows_mut(start, size), par);
         }
-        // Back to the map's row-major cell order, one vector per goal.
-        (0..k)
-            .map(|c| inv.iter().map(|&p| x[p as usize * k + c]).collect())
-            .collect()
     }
 
     fn field_from_column(&self, goals: GoalSet, psi: Vec<f64>) -> Field {

@@ -150,10 +150,71 @@ impl SorSolver {
                 });
             }
         }
-        // Padded layout: a ring of zero cells stands for "outside the map".
+        let mut iterate = Padded::new(grid, &set, warm);
+        let omega = self.omega();
+        let (iterations, residual) = self.relax(&mut iterate, omega)?;
+        let field = Field {
+            grid: Arc::clone(&self.grid),
+            components: Arc::clone(&self.components),
+            goals: set,
+            psi: iterate.psi(),
+        };
+        Ok((
+            field,
+            SorReport {
+                iterations,
+                residual,
+                omega,
+            },
+        ))
+    }
+
+    /// Sweeps `iterate` with relaxation factor `omega` until its residual is
+    /// at most the tolerance, checking it every `check_every` sweeps.
+    /// Returns the sweeps run and the final residual.
+    fn relax(&self, iterate: &mut Padded, omega: f64) -> Result<(usize, f64), HarmonicError> {
+        let params = &self.params;
+        let mut iterations = 0;
+        let mut residual = iterate.residual();
+        while residual > params.tolerance {
+            if iterations >= params.max_iterations {
+                return Err(HarmonicError::NotConverged {
+                    iterations,
+                    residual,
+                    tolerance: params.tolerance,
+                });
+            }
+            let batch = params.check_every.min(params.max_iterations - iterations);
+            for _ in 0..batch {
+                iterate.sweep(omega);
+            }
+            iterations += batch;
+            residual = iterate.residual();
+        }
+        Ok((iterations, residual))
+    }
+}
+
+/// The iterate on the map padded with a ring of zero cells, which stands
+/// for "outside the map".
+struct Padded {
+    rows: usize,
+    cols: usize,
+    /// ψ on the `(rows + 2) × (cols + 2)` padded cells, row-major.
+    u: Vec<f64>,
+    /// Whether each padded cell is an unknown (false: fixed, an obstacle, a
+    /// goal or the ring).
+    active: Vec<bool>,
+}
+
+impl Padded {
+    /// The starting iterate: `warm`'s ψ (0 where not finite, clamped to
+    /// `[0, 1]`) on the free cells, or 0 without it; 1 on the goals; 0 on
+    /// obstacles and the ring.
+    fn new(grid: &Grid, set: &GoalSet, warm: Option<&Field>) -> Padded {
+        let (rows, cols) = (grid.rows(), grid.cols());
         let pc = cols + 2;
         let mut u = vec![0.0f64; (rows + 2) * pc];
-        // 0 = fixed (obstacle, goal or ring), 1 = unknown.
         let mut active = vec![false; (rows + 2) * pc];
         let mask = grid.obstacle_mask();
         for r in 0..rows {
@@ -178,85 +239,71 @@ impl SorSolver {
             active[p] = false;
             u[p] = 1.0;
         }
-        let omega = self.omega();
-        let mut iterations = 0;
-        let mut residual = padded_residual(&u, &active, rows, cols);
-        while residual > self.params.tolerance {
-            if iterations >= self.params.max_iterations {
-                return Err(HarmonicError::NotConverged {
-                    iterations,
-                    residual,
-                    tolerance: self.params.tolerance,
-                });
-            }
-            let batch = self
-                .params
-                .check_every
-                .min(self.params.max_iterations - iterations);
-            for _ in 0..batch {
-                for colour in 0..2 {
-                    for r in 1..=rows {
-                        let start = 1 + (r + 1 + colour) % 2;
-                        let row = r * pc;
-                        let mut c = start;
-                        while c <= cols {
-                            let p = row + c;
-                            if active[p] {
-                                let avg = 0.25 * (u[p - pc] + u[p + pc] + u[p - 1] + u[p + 1]);
-                                u[p] += omega * (avg - u[p]);
-                            }
-                            c += 2;
-                        }
+        Padded {
+            rows,
+            cols,
+            u,
+            active,
+        }
+    }
+
+    /// One red-black sweep: the unknowns with even `row + col`, then the odd
+    /// ones, each row left to right.
+    fn sweep(&mut self, omega: f64) {
+        let (rows, cols, pc) = (self.rows, self.cols, self.cols + 2);
+        let (u, active) = (&mut self.u, &self.active);
+        for colour in 0..2 {
+            for r in 1..=rows {
+                let start = 1 + (r + 1 + colour) % 2;
+                let row = r * pc;
+                let mut c = start;
+                while c <= cols {
+                    let p = row + c;
+                    if active[p] {
+                        let avg = 0.25 * (u[p - pc] + u[p + pc] + u[p - 1] + u[p + 1]);
+                        u[p] += omega * (avg - u[p]);
                     }
+                    c += 2;
                 }
             }
-            iterations += batch;
-            residual = padded_residual(&u, &active, rows, cols);
         }
+    }
+
+    /// The normwise relative residual of the iterate (as
+    /// [`Field::residual`]'s `relative`).
+    fn residual(&self) -> f64 {
+        let (rows, cols, pc) = (self.rows, self.cols, self.cols + 2);
+        let (u, active) = (&self.u, &self.active);
+        let mut max_r = 0.0f64;
+        let mut max_scale = 0.0f64;
+        for r in 1..=rows {
+            for c in 1..=cols {
+                let p = r * pc + c;
+                if active[p] {
+                    let sum = u[p - pc] + u[p + pc] + u[p - 1] + u[p + 1];
+                    let centre = 4.0 * u[p];
+                    max_r = max_r.max((centre - sum).abs());
+                    max_scale = max_scale.max(centre.abs() + sum.abs());
+                }
+            }
+        }
+        if max_scale > 0.0 {
+            max_r / max_scale
+        } else {
+            0.0
+        }
+    }
+
+    /// ψ on the map's cells, row-major, negative rounding clamped to 0.
+    fn psi(&self) -> Vec<f64> {
+        let (rows, cols, pc) = (self.rows, self.cols, self.cols + 2);
         let mut psi = vec![0.0; rows * cols];
         for r in 0..rows {
             for c in 0..cols {
-                psi[r * cols + c] = u[(r + 1) * pc + c + 1].max(0.0);
+                psi[r * cols + c] = self.u[(r + 1) * pc + c + 1].max(0.0);
             }
         }
-        let field = Field {
-            grid: Arc::clone(&self.grid),
-            components: Arc::clone(&self.components),
-            goals: set,
-            psi,
-        };
-        Ok((
-            field,
-            SorReport {
-                iterations,
-                residual,
-                omega,
-            },
-        ))
-    }
-}
-
-/// The normwise relative residual of the padded iterate (as
-/// [`Field::residual`]'s `relative`).
-fn padded_residual(u: &[f64], active: &[bool], rows: usize, cols: usize) -> f64 {
-    let pc = cols + 2;
-    let mut max_r = 0.0f64;
-    let mut max_scale = 0.0f64;
-    for r in 1..=rows {
-        for c in 1..=cols {
-            let p = r * pc + c;
-            if active[p] {
-                let sum = u[p - pc] + u[p + pc] + u[p - 1] + u[p + 1];
-                let centre = 4.0 * u[p];
-                max_r = max_r.max((centre - sum).abs());
-                max_scale = max_scale.max(centre.abs() + sum.abs());
-            }
-        }
-    }
-    if max_scale > 0.0 {
-        max_r / max_scale
-    } else {
-        0.0
+        psi
     }
 }
 
