@@ -132,16 +132,15 @@ fn print_summary(s: &Scenario, r: &Replay, elapsed: std::time::Duration) {
     );
     for p in &r.phases {
         crate::say!(
-            "  phase {:<8} sweeps {:>6}  path {}  ({})",
+            "  phase {:<8} sweeps {:>6}  path {}",
             p.label,
             p.sweeps,
-            s.names(&p.greedy_path),
-            s.describe_end(p.end)
+            s.route(&p.greedy_path, p.end)
         );
     }
     for v in &r.verdicts {
         let mark = if v.passed { "ok  " } else { "FAIL" };
-        crate::say!("  {mark} [{}] {}: {}", v.phase, v.check, v.seen);
+        crate::say!("  {mark} [{}] {}: {}", v.phase, v.check, v.observed);
     }
     if r.verdicts.is_empty() {
         crate::say!(

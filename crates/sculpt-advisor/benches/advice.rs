@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use sculpt_scenario::Scenario;
-use sculpt_session::{AdviceRequest, Opening, Session, SessionLimits};
+use sculpt_session::{Opening, Recommendation, Session, SessionLimits};
 
 /// Maps down and across of the generated world.
 const MAPS: usize = 10;
@@ -75,12 +75,12 @@ fn paper() -> Scenario {
 }
 
 /// One click: advise, snapshot without the world, JSON.
-fn click(mut session: Session<'_>, advice: &AdviceRequest) -> String {
+fn click(mut session: Session<'_>, advice: &Recommendation) -> String {
     session.advise(advice).expect("the advice is taken");
     serde_json::to_string(&session.snapshot(false)).expect("a snapshot serialises")
 }
 
-fn bench_click(c: &mut Criterion, name: &str, scenario: &Scenario, advice: AdviceRequest) {
+fn bench_click(c: &mut Criterion, name: &str, scenario: &Scenario, advice: Recommendation) {
     let session =
         Session::open(scenario, Opening::Fresh, &SessionLimits::default()).expect("opens");
     let json = click(session.clone(), &advice);
@@ -100,8 +100,9 @@ fn bench_click(c: &mut Criterion, name: &str, scenario: &Scenario, advice: Advic
 }
 
 fn benches(c: &mut Criterion) {
-    let pair = |f: &str, t: &str| AdviceRequest::Pair {
-        pair: [f.into(), t.into()],
+    let pair = |f: &str, t: &str| Recommendation::Pair {
+        state: f.into(),
+        action: t.into(),
     };
     let paper = paper();
     bench_click(c, "click/paper", &paper, pair("start", "west-office"));

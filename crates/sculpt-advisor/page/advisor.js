@@ -433,15 +433,15 @@
     layer.replaceChildren();
     const r = state.index.radius * 0.75;
     for (const n of list) {
-      const pair = state.index.pairs.get(pairKey(n.from, n.to));
-      const cells = pair ? pair.cells : [n.from, n.to].map((name) => state.index.viaPoints.get(name).cell);
+      const pair = state.index.pairs.get(pairKey(n.state, n.action));
+      const cells = pair ? pair.cells : [n.state, n.action].map((name) => state.index.viaPoints.get(name).cell);
       const part = cells.length > 2 ? cells.slice(0, Math.max(2, Math.ceil(cells.length * 0.45))) : cells;
       const end = part[part.length - 1];
       const [x, y] = pair && cells.length > 2 ? centre(end)
         : [(centre(part[0])[0] + centre(end)[0]) / 2, (centre(part[0])[1] + centre(end)[1]) / 2];
       const d = r * 0.7;
-      layer.append(svg('g', { class: 'neutralised', 'data-pair': pairKey(n.from, n.to) }, [
-        svg('title', { text: `(${n.from}, a^${n.to}) neutralised by the bound: ${heldReason(n)}` }),
+      layer.append(svg('g', { class: 'neutralised', 'data-pair': pairKey(n.state, n.action) }, [
+        svg('title', { text: `(${n.state}, a^${n.action}) ${n.text}` }),
         svg('path', { class: 'neutralised-line', d: pathD(part) }),
         svg('g', { class: 'neutralised-mark' }, [
           svg('circle', { cx: x, cy: y, r }),
@@ -623,7 +623,7 @@
         if (!n.pairsFrom.has(p.from)) n.pairsFrom.set(p.from, []);
         n.pairsFrom.get(p.from).push(p);
       }
-      for (const x of learning.neutralised) n.neutralised.set(pairKey(x.from, x.to), x);
+      for (const x of learning.neutralised) n.neutralised.set(pairKey(x.state, x.action), x);
     }
     state.numbers = n;
     return n;
@@ -696,17 +696,15 @@
     ]);
   }
 
-  /** Why a pair is held at its bound, without a leading "neutralised by the bound:". */
-  const heldReason = (held) => held.reason.replace(/^neutralised by the bound:\s*/i, '').replace(/\.?$/, '.');
-
-  /** The row under a recommended pair held at its bound: why, and the loop it would close. */
+  /**
+   * The row under a recommended pair held at its bound: the server's sentence
+   * (the typed cause rendered once, in Rust) and the greedy action that stays,
+   * as a link.
+   */
   function neutralisedRow(held) {
-    const reason = heldReason(held);
-    const loop = held.loop_closed && !reason.includes(routeWords(held.loop_closed))
-      ? ` Following it would close the loop ${routeWords(held.loop_closed)}.` : '';
-    const greedy = held.greedy ? [' The greedy action stays ', actionEl(held.greedy), '.'] : [];
+    const greedy = held.greedy ? [' Greedy: ', actionEl(held.greedy), '.'] : [];
     return html('tr', { class: 'neutralised-row' }, [html('td', { colspan: 8 }, [
-      html('strong', { text: '⊘ neutralised by the bound: ' }), reason + loop, ...greedy,
+      html('strong', { text: '⊘ ' }), `${held.text}.`, ...greedy,
     ])]);
   }
 
@@ -752,7 +750,7 @@
   }
 
   function describeAdvice(advice) {
-    if (advice.pair) return ['recommended ', actionEl(advice.pair[1]), ` at ${advice.pair[0]}`];
+    if (advice.kind === 'pair') return ['recommended ', actionEl(advice.action), ` at ${advice.state}`];
     return [advice.from ? `recommended via-point ${advice.state} (path from ${advice.from})`
       : `recommended via-point ${advice.state}`];
   }

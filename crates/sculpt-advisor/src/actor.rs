@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use axum::http::StatusCode;
 use sculpt_scenario::Scenario;
-use sculpt_session::{AdviceRequest, Draft, Opening, Session, SessionLimits, Snapshot};
+use sculpt_session::{Draft, Opening, Recommendation, Session, SessionLimits, Snapshot};
 use sculpt_topo::WorkLimits;
 use tokio::sync::{OwnedSemaphorePermit, broadcast, oneshot};
 
@@ -52,7 +52,7 @@ pub(crate) enum Op {
     /// The current snapshot.
     Snapshot,
     /// A recommendation.
-    Advise(AdviceRequest),
+    Advise(Recommendation),
     /// Undo the last step.
     Undo,
     /// Redo the last step undone.
@@ -536,7 +536,7 @@ impl<'a> Progress<'a> {
 
     /// Sends `done` of `of` and the route after the chunk just explored
     /// (the page draws it as P is learnt).
-    fn tick(&mut self, done: usize, of: usize, route: Option<&sculpt_session::RouteView>) {
+    fn tick(&mut self, done: usize, of: usize, route: Option<&sculpt_session::Route>) {
         let due = self.last.is_none_or(|t| t.elapsed() >= Self::EVERY);
         if !(due || done >= of) || self.events.receiver_count() == 0 {
             return;

@@ -23,8 +23,13 @@ pub struct ServerConfig {
     /// least recently used.
     pub max_sessions: usize,
     /// Sessions being opened at once (each loads a world on its own
-    /// thread). By default 4; one more is refused with 503 `busy`.
+    /// thread). By default 4; more openings wait in a queue of
+    /// `max_queued_openings`.
     pub max_openings: usize,
+    /// Openings that wait for one of the `max_openings` slots, first come
+    /// first served. By default 64; an opening past them is refused with
+    /// 503 `busy` and a `Retry-After` header.
+    pub max_queued_openings: usize,
     /// Requests one session queues. By default 64; one more is refused with
     /// 503 `busy`.
     pub queue_capacity: usize,
@@ -54,6 +59,7 @@ impl Default for ServerConfig {
             bind: SocketAddr::new(IpAddr::V4(Ipv4Addr::LOCALHOST), 0),
             max_sessions: 32,
             max_openings: 4,
+            max_queued_openings: 64,
             queue_capacity: 64,
             max_body_bytes: 4 << 20,
             max_world_bytes: 512 << 20,

@@ -138,7 +138,8 @@ impl ApiError {
         .with_hint("GET /api/sessions lists the open sessions; POST /api/sessions opens one")
     }
 
-    /// 503 `busy`.
+    /// 503 `busy`, answered with `Retry-After: 1`
+    /// ([`ApiError::RETRY_AFTER_SECONDS`]).
     pub fn busy(what: &str) -> ApiError {
         ApiError::new(
             StatusCode::SERVICE_UNAVAILABLE,
@@ -200,9 +201,21 @@ impl From<SessionError> for ApiError {
     }
 }
 
+impl ApiError {
+    /// The `Retry-After` of every 503 response, in seconds.
+    pub const RETRY_AFTER_SECONDS: u32 = 1;
+}
+
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
+        let retry = self.status == StatusCode::SERVICE_UNAVAILABLE;
         let mut response = (self.status, axum::Json(self.body())).into_response();
+        if retry {
+            response.headers_mut().insert(
+                axum::http::header::RETRY_AFTER,
+                axum::http::HeaderValue::from(ApiError::RETRY_AFTER_SECONDS),
+            );
+        }
         crate::routes::no_store(&mut response);
         response
     }

@@ -1,7 +1,7 @@
 //! Request bodies and queries, parsed by hand so that every refusal is a
 //! 400 naming the field and showing what would be accepted.
 
-use sculpt_session::{AdviceRequest, Opening};
+use sculpt_session::{Opening, Recommendation};
 use serde_json::{Map, Value};
 
 use crate::actor::Source;
@@ -100,11 +100,19 @@ fn count(value: Option<&Value>, field: &str, example: &str) -> Result<usize, Api
     }
 }
 
-const ADVICE: &str = r#"{"pair": ["start", "west-office"]}, {"state": "hall-n"} or {"state": "hall-n", "from": "west-office"}"#;
+const ADVICE: &str = r#"{"pair": ["start", "west-office"]}, {"state": "hall-n"} or {"state": "hall-n", "from": "west-office"}, or a recommendation as snapshots show it: {"kind": "pair", "state": "start", "action": "west-office"}"#;
 
-/// `POST …/advice`: `{"pair": [FROM, TO]}` or `{"state": S, "from": F}`.
-pub(crate) fn advice(body: &[u8]) -> Result<AdviceRequest, ApiError> {
+/// `POST …/advice`: a [`Recommendation`] as the snapshots write it
+/// (`{"kind": "pair", "state": S, "action": T}`, `{"kind": "state",
+/// "state": S, "from": F}`), or the shorthand `{"pair": [FROM, TO]}`,
+/// `{"state": S, "from": F}`.
+pub(crate) fn advice(body: &[u8]) -> Result<Recommendation, ApiError> {
     let value = json(body, ADVICE)?;
+    if let Value::Object(map) = &value
+        && map.contains_key("kind")
+    {
+        return typed_advice(&value);
+    }
     let map = object(&value, &["pair", "state", "from"], ADVICE)?;
     match (map.get("pair"), map.get("state")) {
         (Some(pair), None) => {
@@ -117,8 +125,9 @@ pub(crate) fn advice(body: &[u8]) -> Result<AdviceRequest, ApiError> {
             let expected = "an array of two via-point names [FROM, TO]";
             match pair {
                 Value::Array(items) if items.len() == 2 => match (&items[0], &items[1]) {
-                    (Value::String(from), Value::String(to)) => Ok(AdviceRequest::Pair {
-                        pair: [from.clone(), to.clone()],
+                    (Value::String(from), Value::String(to)) => Ok(Recommendation::Pair {
+                        state: from.clone(),
+                        action: to.clone(),
                     }),
                     _ => Err(ApiError::bad_request(format!(
                         "field `pair`: expected {expected}, found an array with {} and {}",
@@ -135,7 +144,7 @@ pub(crate) fn advice(body: &[u8]) -> Result<AdviceRequest, ApiError> {
                 other => Err(field_error("pair", expected, Some(other), ADVICE)),
             }
         }
-        (None, Some(_)) => Ok(AdviceRequest::State {
+        (None, Some(_)) => Ok(Recommendation::State {
             state: string(map, "state", ADVICE)?,
             from: optional_string(map, "from", ADVICE)?,
         }),
@@ -145,6 +154,42 @@ pub(crate) fn advice(body: &[u8]) -> Result<AdviceRequest, ApiError> {
         (None, None) => {
             Err(ApiError::bad_request("missing field `pair` or `state`").with_hint(ADVICE))
         }
+    }
+}
+
+/// The typed form of a recommendation, `kind` `pair` or `state`.
+fn typed_advice(value: &Value) -> Result<Recommendation, ApiError> {
+    let map = object(value, &["kind", "state", "action", "from"], ADVICE)?;
+    match map.get("kind") {
+        Some(Value::String(k)) if k == "pair" => {
+            if map.contains_key("from") {
+                return Err(ApiError::bad_request(
+                    "field `from` goes with kind `state`, not with `pair`",
+                )
+                .with_hint(ADVICE));
+            }
+            Ok(Recommendation::Pair {
+                state: string(map, "state", ADVICE)?,
+                action: string(map, "action", ADVICE)?,
+            })
+        }
+        Some(Value::String(k)) if k == "state" => {
+            if map.contains_key("action") {
+                return Err(ApiError::bad_request(
+                    "field `action` goes with kind `pair`, not with `state`",
+                )
+                .with_hint(ADVICE));
+            }
+            Ok(Recommendation::State {
+                state: string(map, "state", ADVICE)?,
+                from: optional_string(map, "from", ADVICE)?,
+            })
+        }
+        Some(Value::String(k)) => Err(ApiError::bad_request(format!(
+            "field `kind`: expected \"pair\" or \"state\", found {k:?}"
+        ))
+        .with_hint(ADVICE)),
+        other => Err(field_error("kind", "\"pair\" or \"state\"", other, ADVICE)),
     }
 }
 
@@ -290,13 +335,43 @@ mod tests {
     fn advice_shapes() {
         assert_eq!(
             advice(br#"{"pair": ["a", "b"]}"#).unwrap(),
-            AdviceRequest::Pair {
-                pair: ["a".into(), "b".into()]
+            Recommendation::Pair {
+                state: "a".into(),
+                action: "b".into()
             }
+        );
+        // The typed form, as snapshots write it, is the same recommendation.
+        assert_eq!(
+            advice(br#"{"kind": "pair", "state": "a", "action": "b"}"#).unwrap(),
+            advice(br#"{"pair": ["a", "b"]}"#).unwrap()
+        );
+        assert_eq!(
+            advice(br#"{"kind": "state", "state": "s", "from": null}"#).unwrap(),
+            Recommendation::State {
+                state: "s".into(),
+                from: None
+            }
+        );
+        assert!(message(advice(br#"{"kind": "pear", "state": "a"}"#)).contains("found \"pear\""));
+        assert!(message(advice(br#"{"kind": 1}"#)).contains("field `kind`"));
+        assert!(message(advice(br#"{"kind": "pair", "state": "a"}"#)).contains("field `action`"));
+        assert!(
+            message(advice(
+                br#"{"kind": "pair", "state": "a", "action": "b", "from": "c"}"#
+            ))
+            .contains("goes with kind `state`")
+        );
+        assert!(
+            message(advice(br#"{"kind": "state", "state": "a", "action": "b"}"#))
+                .contains("goes with kind `pair`")
+        );
+        assert!(
+            message(advice(br#"{"kind": "state", "state": "a", "to": "b"}"#))
+                .contains("unknown field `to`")
         );
         assert_eq!(
             advice(br#"{"state": "s", "from": "f"}"#).unwrap(),
-            AdviceRequest::State {
+            Recommendation::State {
                 state: "s".into(),
                 from: Some("f".into())
             }

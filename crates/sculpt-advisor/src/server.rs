@@ -6,8 +6,10 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
 use sculpt_session::Opening;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use tokio::runtime::Runtime;
-use tokio::sync::{Semaphore, oneshot};
+
+use tokio::sync::{OwnedSemaphorePermit, Semaphore, oneshot};
 
 use crate::actor::{self, Command, Op, Opened, Output, Source};
 use crate::config::{Initial, ServerConfig, derive_allowed_hosts};
@@ -18,7 +20,11 @@ use crate::{bundled, routes};
 /// What the request handlers share.
 pub(crate) struct Shared {
     registry: Mutex<Registry>,
+    /// Slots for sessions being opened at once.
     openings: Arc<Semaphore>,
+    /// Openings waiting for a slot now, and how many may.
+    waiting: AtomicUsize,
+    max_waiting: usize,
     queue_capacity: usize,
     /// The ceiling on an uploaded world's work.
     world_limits: sculpt_topo::WorkLimits,
@@ -44,6 +50,8 @@ impl Shared {
         Shared {
             registry: Mutex::new(Registry::new(config.max_sessions)),
             openings: Arc::new(Semaphore::new(config.max_openings.max(1))),
+            waiting: AtomicUsize::new(0),
+            max_waiting: config.max_queued_openings,
             queue_capacity: config.queue_capacity,
             world_limits: sculpt_topo::WorkLimits {
                 max_bytes: config.max_world_bytes,
@@ -92,16 +100,30 @@ impl Shared {
             .map_err(|_| ApiError::internal("the session ended before answering"))?
     }
 
-    /// Starts opening a session: its id and the receiver of its opening.
+    /// A slot to open a session in: at once if one is free, else after the
+    /// openings queued before (tokio's semaphore is fair); 503 `busy` with
+    /// `Retry-After` when `max_queued_openings` are waiting already. A
+    /// request whose client goes away leaves the queue.
+    async fn slot(&self) -> Result<OwnedSemaphorePermit, ApiError> {
+        if let Ok(permit) = self.openings.clone().try_acquire_owned() {
+            return Ok(permit);
+        }
+        let _waiting = Waiting::join(&self.waiting, self.max_waiting)
+            .ok_or_else(|| ApiError::busy("opening sessions"))?;
+        self.openings
+            .clone()
+            .acquire_owned()
+            .await
+            .map_err(|_| ApiError::internal("the server is shutting down"))
+    }
+
+    /// Starts opening a session in `permit`'s slot: its id and the receiver
+    /// of its opening.
     fn begin(
         &self,
         source: Source,
+        permit: OwnedSemaphorePermit,
     ) -> Result<(String, oneshot::Receiver<Result<Opened, ApiError>>), ApiError> {
-        let permit = self
-            .openings
-            .clone()
-            .try_acquire_owned()
-            .map_err(|_| ApiError::busy("opening sessions"))?;
         let id = new_id();
         let ready = actor::spawn(&id, source, self.queue_capacity, self.world_limits, permit)?;
         Ok((id, ready))
@@ -121,7 +143,8 @@ impl Shared {
 
     /// Opens a session (from a request): its id and first snapshot.
     pub(crate) async fn open(&self, source: Source) -> Result<(String, String), ApiError> {
-        let (id, ready) = self.begin(source)?;
+        let permit = self.slot().await?;
+        let (id, ready) = self.begin(source, permit)?;
         let opened = match ready.await {
             Ok(result) => Ok(result?),
             Err(e) => Err(e),
@@ -132,7 +155,12 @@ impl Shared {
 
     /// Opens a session from outside the runtime (blocking): its id.
     fn open_blocking(&self, source: Source) -> Result<String, ApiError> {
-        let (id, ready) = self.begin(source)?;
+        let permit = self
+            .openings
+            .clone()
+            .try_acquire_owned()
+            .map_err(|_| ApiError::busy("opening sessions"))?;
+        let (id, ready) = self.begin(source, permit)?;
         let opened = match ready.blocking_recv() {
             Ok(result) => Ok(result?),
             Err(e) => Err(e),
@@ -327,5 +355,27 @@ impl Server {
 impl Drop for Server {
     fn drop(&mut self) {
         self.stop_serving();
+    }
+}
+
+/// A place in the queue of openings, given back when dropped (the opening
+/// got its slot, or its request was dropped).
+struct Waiting<'a>(&'a AtomicUsize);
+
+impl<'a> Waiting<'a> {
+    /// Joins the queue, unless `max` are in it already.
+    fn join(count: &'a AtomicUsize, max: usize) -> Option<Waiting<'a>> {
+        count
+            .fetch_update(Ordering::AcqRel, Ordering::Acquire, |n| {
+                (n < max).then_some(n + 1)
+            })
+            .ok()
+            .map(|_| Waiting(count))
+    }
+}
+
+impl Drop for Waiting<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::AcqRel);
     }
 }

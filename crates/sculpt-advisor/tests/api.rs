@@ -74,9 +74,12 @@ fn advice_undo_and_redo_on_the_paper_scenario() {
         .as_array()
         .expect("neutralised");
     assert!(
-        neutralised
-            .iter()
-            .any(|n| n["from"] == "hall-w" && n["to"] == "start"),
+        neutralised.iter().any(|n| n["state"] == "hall-w"
+            && n["action"] == "start"
+            && n["closes_loop"] == serde_json::json!(["hall-w", "start", "west-office", "hall-w"])
+            && n["text"]
+                .as_str()
+                .is_some_and(|t| t.starts_with("neutralised by the bound"))),
         "{neutralised:?}"
     );
     assert!(c["revision"].as_u64() > b["revision"].as_u64());

@@ -52,10 +52,11 @@ fn timeline_pairs(snapshot: &Value) -> Vec<Pair> {
         .iter()
         .filter(|s| s["action"]["kind"] == "advice")
         .map(|s| {
-            let pair = &s["action"]["advice"]["pair"];
+            let advice = &s["action"]["advice"];
+            assert_eq!(advice["kind"], "pair", "{advice}");
             (
-                pair[0].as_str().unwrap().to_string(),
-                pair[1].as_str().unwrap().to_string(),
+                advice["state"].as_str().unwrap().to_string(),
+                advice["action"].as_str().unwrap().to_string(),
             )
         })
         .collect()
@@ -152,4 +153,76 @@ fn concurrent_advice_is_applied_in_order_and_none_is_lost() {
         percentile(&sorted, 0.99),
         sorted[sorted.len() - 1],
     );
+}
+
+/// 32 clients open a paper session at once: openings beyond the slots
+/// (`max_openings`, 4) queue, so every one succeeds, each with its own id.
+#[test]
+fn a_burst_of_openings_queues_and_all_succeed() {
+    let server = support::server();
+    let client = Client::new(&server);
+    let ids: Vec<String> = std::thread::scope(|scope| {
+        let threads: Vec<_> = (0..32)
+            .map(|_| {
+                let client = client.clone();
+                scope.spawn(move || {
+                    let r = client.post_json("/api/sessions", r#"{"bundled": "paper"}"#);
+                    assert_eq!(r.status, 201, "{}", r.text());
+                    r.json()["id"].as_str().expect("an id").to_string()
+                })
+            })
+            .collect();
+        threads
+            .into_iter()
+            .map(|t| t.join().expect("a client thread"))
+            .collect()
+    });
+    let unique: HashSet<&String> = ids.iter().collect();
+    assert_eq!(unique.len(), 32);
+    let listed = client.get("/api/sessions").json();
+    assert_eq!(
+        listed["sessions"].as_array().map(Vec::len),
+        Some(32),
+        "{listed}"
+    );
+}
+
+/// Past the queue's bound an opening is refused with 503 `busy` and
+/// `Retry-After`; the others open. One slot and one place in the queue:
+/// of 8 at once, at least 2 open and every refusal says when to retry.
+#[test]
+fn openings_past_the_queue_are_refused_with_retry_after() {
+    let server = support::server_with(|c| {
+        c.max_openings = 1;
+        c.max_queued_openings = 1;
+    });
+    let client = Client::new(&server);
+    let responses: Vec<support::Response> = std::thread::scope(|scope| {
+        let threads: Vec<_> = (0..8)
+            .map(|_| {
+                let client = client.clone();
+                scope.spawn(move || client.post_json("/api/sessions", r#"{"bundled": "paper"}"#))
+            })
+            .collect();
+        threads
+            .into_iter()
+            .map(|t| t.join().expect("a client thread"))
+            .collect()
+    });
+    let opened = responses.iter().filter(|r| r.status == 201).count();
+    let refused: Vec<&support::Response> = responses.iter().filter(|r| r.status != 201).collect();
+    assert!(opened >= 2, "one in the slot and one queued open");
+    assert!(
+        !refused.is_empty(),
+        "8 at once overflow one slot and one place"
+    );
+    for r in refused {
+        assert_eq!(
+            (r.status, r.error_code().as_str()),
+            (503, "busy"),
+            "{}",
+            r.text()
+        );
+        assert_eq!(r.header("retry-after"), Some("1"));
+    }
 }

@@ -57,12 +57,13 @@ pub use crate::fading::{Fading, FadingPoint, RECOMMENDATIONS, UNRELIABLE, fading
 pub use crate::figure4::{
     Figure4, Figure4Advice, HistoryPoint, PhaseRecord, bounds_hold, figure4, loop_free,
 };
-pub use crate::route::{Route, RouteEnd};
+pub use crate::route::Route;
 pub use crate::smoothing::{ALPHAS, SWEEP_BUDGET, Smoothing, SmoothingRow, found_case, smoothing};
 pub use crate::speedup::{
     ALONG_A, ALPHA, Budget, Comparison, Condition, ConditionResult, NO_ADVICE, Setting, Study,
     TUNING, WITHIN, along, study,
 };
+pub use sculpt_scenario::RouteEnd;
 
 use sculpt_advice::Advice;
 use sculpt_scenario::Scenario;

@@ -4,25 +4,13 @@
 
 use sculpt_advice::StateId;
 use sculpt_learn::PathEnd;
+use sculpt_scenario::RouteEnd;
 use sculpt_topo::{ViaPointId, World};
 use serde::Serialize;
 
-/// How a greedy route ends.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum RouteEnd {
-    /// At a goal.
-    Goal,
-    /// It comes back to the via-point `at`: a loop.
-    Loop {
-        /// The via-point it returns to.
-        at: String,
-    },
-    /// At a via-point without actions that is not a goal.
-    DeadEnd,
-}
-
-/// A greedy route from the start.
+/// A greedy route from the start, by names (the one vocabulary,
+/// [`sculpt_scenario::Route`]), with the cells its controllers drive
+/// through.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Route {
     /// The via-points visited, the start first (a loop's repeated via-point
@@ -40,14 +28,10 @@ impl Route {
     pub fn of(world: &World, states: &[StateId], end: PathEnd) -> Route {
         let name = |s: StateId| world.via_points()[s.get()].name.clone();
         let mut walk = states.to_vec();
-        let end = match end {
-            PathEnd::Goal => RouteEnd::Goal,
-            PathEnd::DeadEnd => RouteEnd::DeadEnd,
-            PathEnd::Loop(back) => {
-                walk.push(back);
-                RouteEnd::Loop { at: name(back) }
-            }
-        };
+        if let PathEnd::Loop(back) = end {
+            walk.push(back);
+        }
+        let end = RouteEnd::of(world, end);
         let mut cells: Vec<(usize, usize)> = Vec::new();
         for w in walk.windows(2) {
             let edge = world
@@ -70,15 +54,19 @@ impl Route {
 
     /// `a → b → c`.
     pub fn text(&self) -> String {
-        self.states.join(" → ")
+        sculpt_scenario::by_name::arrows(&self.states)
     }
 
-    /// How it ends, in words.
+    /// How it ends, in words ([`RouteEnd`]'s `Display`).
     pub fn ending(&self) -> String {
-        match &self.end {
-            RouteEnd::Goal => "reaches the target".into(),
-            RouteEnd::Loop { at } => format!("loops back to {at}"),
-            RouteEnd::DeadEnd => "stops at a dead end".into(),
+        self.end.to_string()
+    }
+
+    /// The route without its cells.
+    pub fn by_name(&self) -> sculpt_scenario::Route {
+        sculpt_scenario::Route {
+            states: self.states.clone(),
+            end: self.end.clone(),
         }
     }
 }

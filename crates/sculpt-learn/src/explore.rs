@@ -172,16 +172,269 @@ pub struct ExploreReport {
     pub resolved_goals: Vec<StateId>,
 }
 
+/// The episodes of one [`Exploration::run`], in order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Episodes {
+    /// The greedy path from the start after each episode.
+    pub paths: Vec<Vec<StateId>>,
+    /// The exploration's executions in all (since it began) after each
+    /// episode.
+    pub executions_after: Vec<u64>,
+}
+
+impl Episodes {
+    /// Executions until the greedy path from the start equalled `reference`
+    /// and stayed so for every later episode of these, counted at the end of
+    /// the first episode from which it did; `None` if it never settled (or
+    /// no episode ran).
+    pub fn executions_to(&self, reference: &[StateId]) -> Option<u64> {
+        let last_wrong = self
+            .paths
+            .iter()
+            .rposition(|path| path.as_slice() != reference);
+        match last_wrong {
+            // Right after the first episode already (and ever since).
+            None => self.executions_after.first().copied(),
+            Some(i) if i + 1 < self.paths.len() => Some(self.executions_after[i + 1]),
+            Some(_) => None,
+        }
+    }
+}
+
+/// An exploration in progress, as a value that resumes: its ε-greedy
+/// random stream, the features the robot has seen, the execution
+/// [`Counts`] (so `P̂`) and the episodes run so far.
+///
+/// The contract: with nothing in between, [`Exploration::run`] of `a`
+/// episodes and then of `b` more does exactly what one run of `a + b` does
+/// (the same executions, `Q`, `P̂`, counts and routes, bit for bit), given
+/// the same learner and simulator. So an exploration can be cut into chunks
+/// (for progress, or to look at the route part way) without changing it,
+/// and a clone forks it.
+///
+/// # Example
+/// ```
+/// use sculpt_advice::{RewardModel, StateId};
+/// use sculpt_grid::Grid;
+/// use sculpt_learn::{Counts, Exploration, ExploreParams, LearnParams, Target, Task, TaskLearner, graph_of};
+/// use sculpt_topo::{ExecutionModel, PointSpec, Simulator, World, WorldConfig};
+///
+/// let points = [PointSpec::new("a", 1, 1), PointSpec::new("b", 8, 1), PointSpec::new("d", 8, 8)];
+/// let world = World::split(&Grid::new(10, 10), 10, 10, &points, &[], &WorldConfig::PAPER)?;
+/// let graph = graph_of(&world);
+/// let fresh = || -> Result<_, Box<dyn std::error::Error>> {
+///     let learner = TaskLearner::new(&graph, Task::reach(StateId(0), StateId(2)), LearnParams::PAPER, RewardModel::Paper)?;
+///     let sim = Simulator::new(&world, ExecutionModel::LengthDecay { per_cell: 0.95 }, 1)?;
+///     let exploration = Exploration::new(&world, Counts::new(&graph, 1.0, 1.0)?, Target::States, &ExploreParams::DEFAULT)?;
+///     Ok((learner, sim, exploration))
+/// };
+/// // 10 episodes and then 10 more …
+/// let (mut learner, mut sim, mut chunked) = fresh()?;
+/// chunked.run(&mut learner, &mut sim, 10)?;
+/// let more = chunked.run(&mut learner, &mut sim, 10)?;
+/// // … are 20 episodes in one go.
+/// let (mut learner2, mut sim2, mut whole) = fresh()?;
+/// let all = whole.run(&mut learner2, &mut sim2, 20)?;
+/// assert_eq!(chunked, whole);
+/// assert_eq!(more.paths[..], all.paths[10..]);
+/// assert_eq!(chunked.episodes(), 20);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exploration {
+    target: Target,
+    epsilon: f64,
+    max_steps: usize,
+    sweeps_per_step: usize,
+    rng: Xoshiro256PlusPlus,
+    features: FeatureModel,
+    counts: Counts,
+    /// `counts`' estimates, kept in step with them.
+    p: Option<Probabilities>,
+    episodes: u64,
+}
+
+impl Exploration {
+    /// A new exploration of `world` for `target`, continuing from `counts`
+    /// (the executions already recorded), with `params`' ε, step limit,
+    /// sweeps per step and seed (its `episodes` are what [`explore`] runs;
+    /// here each [`Exploration::run`] says how many).
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] if ε is not a probability.
+    pub fn new(
+        world: &World,
+        counts: Counts,
+        target: Target,
+        params: &ExploreParams,
+    ) -> Result<Exploration, LearnError> {
+        if !(0.0..=1.0).contains(&params.epsilon) {
+            return Err(LearnError::InvalidParameter {
+                name: "epsilon",
+                value: params.epsilon,
+                expected: "a probability in [0, 1]",
+            });
+        }
+        Ok(Exploration {
+            target,
+            epsilon: params.epsilon,
+            max_steps: params.max_steps,
+            sweeps_per_step: params.sweeps_per_step.max(1),
+            rng: Xoshiro256PlusPlus::seed_from_u64(params.seed),
+            features: FeatureModel::new(world),
+            counts,
+            p: None,
+            episodes: 0,
+        })
+    }
+
+    /// Runs `episodes` more episodes with `learner` (whose graph must be
+    /// [`graph_of`] the simulator's world) in `sim`: each from the task's
+    /// start, ε-greedy, one count per execution, a few sweeps after each.
+    /// For a [`Target::Feature`], the robot looks around wherever it
+    /// arrives and the learner's goals follow [`FeatureModel::resolve`].
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] if the learner's graph is not the
+    /// simulator's world's; the learner's and the simulator's failures.
+    pub fn run(
+        &mut self,
+        learner: &mut TaskLearner<'_>,
+        sim: &mut Simulator<'_>,
+        episodes: usize,
+    ) -> Result<Episodes, LearnError> {
+        let (world, graph) = (sim.world(), learner.graph());
+        if graph.pair_count() != world.controller_count()
+            || graph.states() != world.via_point_count()
+            || self.counts.tries.len() != graph.pair_count()
+        {
+            return Err(LearnError::InvalidParameter {
+                name: "graph",
+                value: graph.pair_count() as f64,
+                expected: "the learner's graph and the counts' must be graph_of(the simulator's world)",
+            });
+        }
+        let mut done = Episodes {
+            paths: Vec::with_capacity(episodes),
+            executions_after: Vec::with_capacity(episodes),
+        };
+        for _ in 0..episodes {
+            self.episode(learner, sim)?;
+            self.episodes += 1;
+            done.paths
+                .push(learner.greedy_path(learner.task().start).states);
+            done.executions_after.push(self.counts.executions());
+        }
+        Ok(done)
+    }
+
+    /// One episode from the start: at most `max_steps` executions, ending
+    /// early at a goal or a state without actions.
+    fn episode(
+        &mut self,
+        learner: &mut TaskLearner<'_>,
+        sim: &mut Simulator<'_>,
+    ) -> Result<(), LearnError> {
+        let graph = learner.graph();
+        let mut p = match self.p.take() {
+            Some(p) => p,
+            None => self.counts.probabilities(graph),
+        };
+        let mut at = learner.task().start;
+        self.look(learner, sim.world(), at)?;
+        for _ in 0..self.max_steps {
+            if learner.is_goal(at) || graph.n_actions(at) == 0 {
+                break;
+            }
+            let k = self.choose(learner, at);
+            let outcome = sim.execute(ViaPointId(at.0), ActionId(graph.target(k).0))?;
+            self.counts.record(k, outcome.success);
+            p.set(k.get(), self.counts.estimate(k))?;
+            at = StateId(outcome.at.0);
+            self.look(learner, sim.world(), at)?;
+            for _ in 0..self.sweeps_per_step {
+                learner.sweep(&p)?;
+            }
+        }
+        self.p = Some(p);
+        Ok(())
+    }
+
+    /// ε-greedy: a uniformly random applicable pair at `at` with
+    /// probability ε, else the greedy one.
+    fn choose(&mut self, learner: &TaskLearner<'_>, at: StateId) -> PairId {
+        if self.rng.random_bool(self.epsilon) {
+            PairId(self.rng.random_range(learner.graph().pairs(at)) as u32)
+        } else {
+            learner
+                .greedy_pair(at)
+                .expect("a non-goal state with actions")
+        }
+    }
+
+    /// Looks around at `at`; a feature target's goals follow what is known.
+    fn look(
+        &mut self,
+        learner: &mut TaskLearner<'_>,
+        world: &World,
+        at: StateId,
+    ) -> Result<(), LearnError> {
+        if let Target::Feature(f) = self.target {
+            self.features.observe(world, ViaPointId(at.0));
+            if let Some(goals) = self.features.resolve(world, f) {
+                let goals: Vec<StateId> = goals.iter().map(|v| StateId(v.0)).collect();
+                if goals != learner.task().goals {
+                    learner.set_goals(&goals)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The executions recorded so far (including those the exploration
+    /// started from).
+    pub fn counts(&self) -> &Counts {
+        &self.counts
+    }
+
+    /// The counts, the exploration ended.
+    pub fn into_counts(self) -> Counts {
+        self.counts
+    }
+
+    /// The estimate of `P` from the counts so far.
+    pub fn probabilities(&self, graph: &Graph) -> Probabilities {
+        match &self.p {
+            Some(p) => p.clone(),
+            None => self.counts.probabilities(graph),
+        }
+    }
+
+    /// Episodes run so far.
+    pub fn episodes(&self) -> u64 {
+        self.episodes
+    }
+
+    /// What the robot has seen of the features so far.
+    pub fn features(&self) -> &FeatureModel {
+        &self.features
+    }
+}
+
 /// Learns `P` by executing controllers in `sim` while learning `Q` with
 /// `learner` (whose graph must be [`graph_of`] the simulator's world):
-/// episodes from the task's start, ε-greedy, counts with a prior, a few
-/// sweeps after each execution. For a [`Target::Feature`], the robot looks
-/// around wherever it arrives and the learner's goals follow
-/// [`FeatureModel::resolve`].
+/// `params.episodes` episodes of a new [`Exploration`] seeded by
+/// `params.seed`, continuing from `counts` (updated in place). Each call
+/// starts a new random stream and a new record of the features seen; to
+/// continue one exploration, keep an [`Exploration`] and call
+/// [`Exploration::run`] again.
 ///
 /// `reference`, when given, is the path the greedy policy should settle on
 /// (e.g. the optimal path under the true model); the report says after how
 /// many executions it did.
+///
+/// # Errors
+/// As [`Exploration::new`] and [`Exploration::run`].
 pub fn explore(
     learner: &mut TaskLearner<'_>,
     sim: &mut Simulator<'_>,
@@ -190,85 +443,13 @@ pub fn explore(
     params: &ExploreParams,
     reference: Option<&[StateId]>,
 ) -> Result<ExploreReport, LearnError> {
-    if !(0.0..=1.0).contains(&params.epsilon) {
-        return Err(LearnError::InvalidParameter {
-            name: "epsilon",
-            value: params.epsilon,
-            expected: "a probability in [0, 1]",
-        });
-    }
-    let world = sim.world();
-    let graph = learner.graph();
-    if graph.pair_count() != world.controller_count() || graph.states() != world.via_point_count() {
-        return Err(LearnError::InvalidParameter {
-            name: "graph",
-            value: graph.pair_count() as f64,
-            expected: "the learner's graph must be graph_of(the simulator's world)",
-        });
-    }
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(params.seed);
-    let mut features = FeatureModel::new(world);
-    let mut p = counts.probabilities(graph);
-    let mut paths = Vec::with_capacity(params.episodes);
-    let mut executions_after = Vec::with_capacity(params.episodes);
-    let start = learner.task().start;
-    // Look around at `at`; a feature target's goals follow what is known.
-    let look = |features: &mut FeatureModel,
-                learner: &mut TaskLearner<'_>,
-                at: StateId|
-     -> Result<(), LearnError> {
-        if let Target::Feature(f) = target {
-            features.observe(world, ViaPointId(at.0));
-            if let Some(goals) = features.resolve(world, f) {
-                let goals: Vec<StateId> = goals.iter().map(|v| StateId(v.0)).collect();
-                if goals != learner.task().goals {
-                    learner.set_goals(&goals)?;
-                }
-            }
-        }
-        Ok(())
-    };
-    for _ in 0..params.episodes {
-        let mut at = start;
-        look(&mut features, learner, at)?;
-        for _ in 0..params.max_steps {
-            if learner.is_goal(at) || graph.n_actions(at) == 0 {
-                break;
-            }
-            let k = if rng.random_bool(params.epsilon) {
-                let range = graph.pairs(at);
-                PairId(rng.random_range(range) as u32)
-            } else {
-                learner
-                    .greedy_pair(at)
-                    .expect("a non-goal state with actions")
-            };
-            let t = graph.target(k);
-            let outcome = sim.execute(ViaPointId(at.0), ActionId(t.0))?;
-            counts.record(k, outcome.success);
-            p.set(k.get(), counts.estimate(k))?;
-            at = StateId(outcome.at.0);
-            look(&mut features, learner, at)?;
-            for _ in 0..params.sweeps_per_step.max(1) {
-                learner.sweep(&p)?;
-            }
-        }
-        paths.push(learner.greedy_path(start).states);
-        executions_after.push(counts.executions());
-    }
-    let executions_to_reference = reference.and_then(|r| {
-        let last_wrong = paths.iter().rposition(|path| path.as_slice() != r);
-        match last_wrong {
-            // Right after the first episode already (and ever since).
-            None => executions_after.first().copied(),
-            Some(i) if i + 1 < paths.len() => Some(executions_after[i + 1]),
-            Some(_) => None,
-        }
-    });
+    let mut exploration = Exploration::new(sim.world(), counts.clone(), target, params)?;
+    let episodes = exploration.run(learner, sim, params.episodes)?;
+    *counts = exploration.into_counts();
     Ok(ExploreReport {
         executions: counts.executions(),
-        paths,
-        executions_to_reference,
+        executions_to_reference: reference.and_then(|r| episodes.executions_to(r)),
+        paths: episodes.paths,
         resolved_goals: learner.task().goals.clone(),
     })
 }

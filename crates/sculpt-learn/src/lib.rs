@@ -49,8 +49,8 @@ mod value;
 pub use crate::engine::{GreedyPath, HistoryRow, PathEnd, RunReport, SweepReport, TaskLearner};
 pub use crate::error::LearnError;
 pub use crate::explore::{
-    Counts, ExploreParams, ExploreReport, Target, estimate_probabilities, explore, graph_of,
-    model_probabilities,
+    Counts, Episodes, Exploration, ExploreParams, ExploreReport, Target, estimate_probabilities,
+    explore, graph_of, model_probabilities,
 };
 pub use crate::task::{LearnParams, Probabilities, Task, Update};
 pub use crate::value::{

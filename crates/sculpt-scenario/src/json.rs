@@ -12,14 +12,22 @@
 use schemars::JsonSchema;
 use serde::Serialize;
 
-use sculpt_advice::{Advice, StateId};
-use sculpt_learn::{PathEnd, Target};
+use sculpt_advice::StateId;
+use sculpt_learn::Target;
 use sculpt_topo::{ActionId, ViaPointId};
 
+use crate::by_name::{Recommendation, RouteEnd};
 use crate::{Phase, Replay, Scenario, Verdict};
 
 /// The version of this contract, the `schema_version` of every report.
-pub const SCHEMA_VERSION: u32 = 1;
+///
+/// Version 2 (the one vocabulary by name, `sculpt_scenario::by_name`):
+/// `phases[].end` is a [`RouteEnd`] (same shape as version 1's), advice is a
+/// [`Recommendation`] (same shape), and a verdict is typed — `check` is a
+/// [`crate::NamedCheck`] (`{"kind": "passes_through", "state": "hall-n"}`)
+/// and `observed` an [`crate::Observed`] (`{"kind": "route", "route":
+/// {...}}`), replacing version 1's two strings `check` and `seen`.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// One replayed scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
@@ -48,7 +56,7 @@ pub struct ScenarioReport {
     /// The per-sweep history of the advised pairs.
     pub history: Vec<HistoryReport>,
     /// One verdict per expectation, in the file's order.
-    pub verdicts: Vec<VerdictReport>,
+    pub verdicts: Vec<Verdict>,
     /// Whether every expectation held (false when there are none).
     pub passed: bool,
 }
@@ -102,7 +110,7 @@ pub struct PhaseReport {
     /// Whether the reward model keeps user rewards within the bounds.
     pub bounded: bool,
     /// The advice given so far, in order.
-    pub advice: Vec<AdviceReport>,
+    pub advice: Vec<Recommendation>,
     /// Sweeps run so far (all phases).
     pub sweeps: usize,
     /// Whether the step's run met the tolerance.
@@ -114,7 +122,7 @@ pub struct PhaseReport {
     /// repeated).
     pub greedy_path: Vec<String>,
     /// How the greedy path ends.
-    pub end: PathEndReport,
+    pub end: RouteEnd,
     /// Whether the greedy path from the start repeats no via-point.
     pub loop_free: bool,
     /// Whether it reaches a goal.
@@ -125,42 +133,6 @@ pub struct PhaseReport {
     pub executions: u64,
     /// Every state-action pair, in pair order.
     pub pairs: Vec<PairReport>,
-}
-
-/// How a greedy path ends.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum PathEndReport {
-    /// At a goal.
-    Goal,
-    /// It comes back to the via-point `at`: a loop.
-    Loop {
-        /// The via-point it returns to.
-        at: String,
-    },
-    /// At a via-point without actions that is not a goal.
-    DeadEnd,
-}
-
-/// A piece of advice.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum AdviceReport {
-    /// Recommend the action `a^action` at `state`.
-    Pair {
-        /// The state.
-        state: String,
-        /// The action's target via-point.
-        action: String,
-    },
-    /// Recommend the via-point `state`, reached from `from` (null: the
-    /// task's start).
-    State {
-        /// The recommended via-point.
-        state: String,
-        /// Where the recommended path starts.
-        from: Option<String>,
-    },
 }
 
 /// One state-action pair at a phase: its controller and its tables.
@@ -209,20 +181,6 @@ pub struct HistoryReport {
     pub bias: i64,
 }
 
-/// The outcome of one expectation.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
-#[schemars(deny_unknown_fields)]
-pub struct VerdictReport {
-    /// The phase checked.
-    pub phase: String,
-    /// The check, in words.
-    pub check: String,
-    /// Whether it held.
-    pub passed: bool,
-    /// What was seen.
-    pub seen: String,
-}
-
 /// The JSON Schema of a `--json` file (an array of [`ScenarioReport`]),
 /// as committed in `docs/json-schema.json`.
 pub fn json_schema() -> serde_json::Value {
@@ -268,7 +226,7 @@ impl Scenario {
                     bias: h.bias,
                 })
                 .collect(),
-            verdicts: replay.verdicts.iter().map(verdict_report).collect(),
+            verdicts: replay.verdicts.clone(),
             passed: replay.passed() && !replay.verdicts.is_empty(),
         }
     }
@@ -306,32 +264,6 @@ impl Scenario {
         }
     }
 
-    /// How a path ends, as data.
-    pub fn end_report(&self, end: PathEnd) -> PathEndReport {
-        match end {
-            PathEnd::Goal => PathEndReport::Goal,
-            PathEnd::Loop(s) => PathEndReport::Loop {
-                at: self.state_name(s).to_string(),
-            },
-            PathEnd::DeadEnd => PathEndReport::DeadEnd,
-        }
-    }
-
-    /// A piece of advice, as data.
-    pub fn advice_report(&self, a: &Advice) -> AdviceReport {
-        let name = |s: StateId| self.state_name(s).to_string();
-        match *a {
-            Advice::Pair { state, target } => AdviceReport::Pair {
-                state: name(state),
-                action: name(target),
-            },
-            Advice::State { state, from } => AdviceReport::State {
-                state: name(state),
-                from: from.map(name),
-            },
-        }
-    }
-
     fn phase_report(&self, p: &Phase) -> PhaseReport {
         let names = |states: &[StateId]| {
             states
@@ -342,12 +274,12 @@ impl Scenario {
         PhaseReport {
             label: p.label.clone(),
             bounded: p.bounded,
-            advice: p.advice.iter().map(|a| self.advice_report(a)).collect(),
+            advice: p.advice.iter().map(|a| self.recommendation(a)).collect(),
             sweeps: p.sweeps,
             converged: p.converged,
             goals: names(&p.goals),
             greedy_path: names(&p.greedy_path),
-            end: self.end_report(p.end),
+            end: RouteEnd::of(&self.world, p.end),
             loop_free: p.loop_free(),
             reached_target: p.reached_target(),
             looping_from: names(&p.looping_from),
@@ -376,14 +308,5 @@ impl Scenario {
                 })
                 .collect(),
         }
-    }
-}
-
-fn verdict_report(v: &Verdict) -> VerdictReport {
-    VerdictReport {
-        phase: v.phase.clone(),
-        check: v.check.clone(),
-        passed: v.passed,
-        seen: v.seen.clone(),
     }
 }

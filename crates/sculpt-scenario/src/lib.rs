@@ -7,6 +7,14 @@
 //! of `sculpt-topo`, `sculpt-advice` and `sculpt-learn`; the core types have
 //! no serde derives.
 //!
+//! # One vocabulary by name
+//!
+//! [`by_name`] holds the by-name types every layer above shares — the
+//! JSON report, the experiment, the session and the advisor's API:
+//! [`Route`] and [`RouteEnd`], [`Recommendation`], [`NamedCheck`] and
+//! [`Observed`] (a [`Verdict`] is typed with them), and [`Neutralised`].
+//! Their English is their `Display`, rendered there only.
+//!
 //! # For an interactive advisor
 //!
 //! - [`Replayer`] is the timeline one step at a time, the one
@@ -38,6 +46,7 @@
 #![deny(missing_docs)]
 
 mod build;
+pub mod by_name;
 mod dto;
 mod error;
 pub mod json;
@@ -47,6 +56,9 @@ mod scenario;
 mod spans;
 mod write;
 
+pub use crate::by_name::{
+    NamedCheck, Neutralised, Observed, OutsideBounds, Recommendation, Route, RouteEnd,
+};
 pub use crate::error::{Cause, Location, ScenarioError};
 
 /// The README's code examples, compiled as doctests.

@@ -6,6 +6,10 @@ use sculpt_learn::{
     model_probabilities,
 };
 
+use schemars::JsonSchema;
+use serde::Serialize;
+
+use crate::by_name::{NamedCheck, Observed, OutsideBounds, Recommendation, Route};
 use crate::error::Places;
 use crate::{Check, ProbabilitySource, Replayer, Scenario, ScenarioError, Step};
 
@@ -70,17 +74,26 @@ impl Phase {
     }
 }
 
-/// The outcome of one expectation.
-#[derive(Clone, Debug, PartialEq)]
+/// The outcome of one expectation, typed: the check by names and what it
+/// observed. Its English is its [`std::fmt::Display`]:
+/// `PHASE: CHECK: OBSERVED`.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
 pub struct Verdict {
     /// The phase checked.
     pub phase: String,
-    /// The check, as text.
-    pub check: String,
+    /// The check.
+    pub check: NamedCheck,
     /// Whether it held.
     pub passed: bool,
-    /// What was seen.
-    pub seen: String,
+    /// What the check saw.
+    pub observed: Observed,
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}: {}", self.phase, self.check, self.observed)
+    }
 }
 
 /// Everything a replay produced.
@@ -105,25 +118,6 @@ impl Scenario {
     /// The name of a via-point.
     pub fn state_name(&self, s: StateId) -> &str {
         &self.world.via_points()[s.get()].name
-    }
-
-    /// A piece of advice, as text.
-    pub fn describe(&self, a: &Advice) -> String {
-        match *a {
-            Advice::Pair { state, target } => format!(
-                "pair ({}, a^{})",
-                self.state_name(state),
-                self.state_name(target)
-            ),
-            Advice::State { state, from } => match from {
-                Some(f) => format!(
-                    "state {} from {}",
-                    self.state_name(state),
-                    self.state_name(f)
-                ),
-                None => format!("state {}", self.state_name(state)),
-            },
-        }
     }
 
     pub(crate) fn places(&self) -> Places<'_> {
@@ -279,129 +273,107 @@ impl Scenario {
         }
     }
 
-    /// How a greedy path ends, in words: `reaches the target`, `loops back
-    /// to NAME`, `stops at a dead end`.
-    pub fn describe_end(&self, end: PathEnd) -> String {
-        match end {
-            PathEnd::Goal => "reaches the target".to_string(),
-            PathEnd::Loop(s) => format!("loops back to {}", self.state_name(s)),
-            PathEnd::DeadEnd => "stops at a dead end".to_string(),
-        }
+    /// A greedy path of this scenario's learner, by names.
+    pub fn route(&self, states: &[StateId], end: PathEnd) -> Route {
+        Route::of(&self.world, states, end)
+    }
+
+    /// A piece of advice, by names.
+    pub fn recommendation(&self, advice: &Advice) -> Recommendation {
+        Recommendation::of(&self.world, advice)
     }
 
     /// States as `a → b → c`, by name.
     pub fn names(&self, states: &[StateId]) -> String {
-        states
-            .iter()
-            .map(|&s| self.state_name(s))
-            .collect::<Vec<_>>()
-            .join(" → ")
+        let names: Vec<&str> = states.iter().map(|&s| self.state_name(s)).collect();
+        crate::by_name::arrows(&names)
+    }
+
+    /// An expectation's check, by names.
+    pub fn named_check(&self, check: &Check) -> NamedCheck {
+        let name = |s: StateId| self.state_name(s).to_string();
+        match check {
+            Check::GreedyPath(want) => NamedCheck::GreedyPath {
+                states: want.iter().map(|&s| name(s)).collect(),
+            },
+            Check::PassesThrough(s) => NamedCheck::PassesThrough { state: name(*s) },
+            Check::Avoids(s) => NamedCheck::Avoids { state: name(*s) },
+            Check::LoopFree => NamedCheck::LoopFree,
+            Check::Loops => NamedCheck::Loops,
+            Check::ReachesTarget => NamedCheck::ReachesTarget,
+            Check::WithinBounds => NamedCheck::WithinBounds,
+            Check::Converged => NamedCheck::Converged,
+            Check::SpeedupAtLeast(x) => NamedCheck::SpeedupAtLeast { ratio: *x },
+        }
     }
 
     fn check(&self, phase: &Phase, check: &Check) -> Result<Verdict, ScenarioError> {
-        let path = self.names(&phase.greedy_path);
-        let end = self.describe_end(phase.end);
-        let (text, passed, seen) = match check {
-            Check::GreedyPath(want) => (
-                format!("greedy path {}", self.names(want)),
-                &phase.greedy_path == want,
-                format!("{path} ({end})"),
-            ),
-            Check::PassesThrough(s) => (
-                format!("passes through {}", self.state_name(*s)),
-                phase.greedy_path.contains(s),
-                path.clone(),
-            ),
-            Check::Avoids(s) => (
-                format!("avoids {}", self.state_name(*s)),
-                !phase.greedy_path.contains(s),
-                path.clone(),
-            ),
-            Check::Loops => (
-                "the greedy path loops".into(),
-                !phase.loop_free(),
-                format!("{path} ({end})"),
-            ),
-            Check::ReachesTarget => (
-                "reaches the target".into(),
-                phase.reached_target(),
-                format!("{path} ({end})"),
-            ),
+        let route = || Observed::Route {
+            route: self.route(&phase.greedy_path, phase.end),
+        };
+        let (passed, observed) = match check {
+            Check::GreedyPath(want) => (&phase.greedy_path == want, route()),
+            Check::PassesThrough(s) => (phase.greedy_path.contains(s), route()),
+            Check::Avoids(s) => (!phase.greedy_path.contains(s), route()),
+            Check::Loops => (!phase.loop_free(), route()),
+            Check::ReachesTarget => (phase.reached_target(), route()),
             Check::Converged => (
-                "converged".into(),
                 phase.converged,
-                format!("{} sweeps", phase.sweeps),
+                Observed::Sweeps {
+                    sweeps: phase.sweeps,
+                },
             ),
-            Check::WithinBounds => self.within_bounds(phase),
-            Check::LoopFree => self.loop_free(phase),
+            Check::WithinBounds => {
+                let outside = self.outside_bounds(phase);
+                (outside.is_empty(), Observed::Bounds { outside })
+            }
+            Check::LoopFree => {
+                // From every state with V > 0, the greedy path repeats no state.
+                let from: Vec<String> = phase
+                    .looping_from
+                    .iter()
+                    .map(|&s| self.state_name(s).to_string())
+                    .collect();
+                (from.is_empty(), Observed::Loops { from })
+            }
             Check::SpeedupAtLeast(x) => {
                 let (plain, advised) = self.speedup()?;
-                let (plain, advised) = (plain.to_criterion, advised.to_criterion);
-                let ratio = plain as f64 / advised.max(1) as f64;
+                let (without, with) = (plain.to_criterion, advised.to_criterion);
+                let ratio = without as f64 / with.max(1) as f64;
                 (
-                    format!("speed-up at least {x}"),
                     ratio >= *x,
-                    format!("{plain} sweeps without advice, {advised} with: ×{ratio:.2}"),
+                    Observed::Speedup {
+                        without,
+                        with,
+                        ratio,
+                    },
                 )
             }
         };
         Ok(Verdict {
             phase: phase.label.clone(),
-            check: text,
+            check: self.named_check(check),
             passed,
-            seen,
+            observed,
         })
     }
 
-    /// `WithinBounds`: (the check, whether it held, what was seen).
-    fn within_bounds(&self, phase: &Phase) -> (String, bool, String) {
-        let bad: Vec<String> = phase
+    /// The pairs of `phase` whose user reward lies outside its bounds.
+    fn outside_bounds(&self, phase: &Phase) -> Vec<OutsideBounds> {
+        phase
             .pairs
             .iter()
             .filter(|r| {
                 !sculpt_advice::within_bounds(r.user_reward, r.bounds, sculpt_advice::BOUND_NOISE)
             })
-            .map(|r| {
-                format!(
-                    "({}, a^{}): r_v {:.4} outside ({:.4}, {:.4})",
-                    self.state_name(r.from),
-                    self.state_name(r.to),
-                    r.user_reward,
-                    r.bounds.0,
-                    r.bounds.1
-                )
+            .map(|r| OutsideBounds {
+                state: self.state_name(r.from).to_string(),
+                action: self.state_name(r.to).to_string(),
+                user_reward: r.user_reward,
+                lower_bound: r.bounds.0,
+                upper_bound: r.bounds.1,
             })
-            .collect();
-        let seen = if bad.is_empty() {
-            "every user reward within its bounds".into()
-        } else {
-            bad.join("; ")
-        };
-        (
-            "user rewards within the bounds".into(),
-            bad.is_empty(),
-            seen,
-        )
-    }
-
-    /// `LoopFree`: (the check, whether it held, what was seen).
-    fn loop_free(&self, phase: &Phase) -> (String, bool, String) {
-        // From every state with V > 0, the greedy path repeats no state.
-        let looping: Vec<&str> = phase
-            .looping_from
-            .iter()
-            .map(|&s| self.state_name(s))
-            .collect();
-        let seen = if looping.is_empty() {
-            "no loop".into()
-        } else {
-            format!("loops from {}", looping.join(", "))
-        };
-        (
-            "loop-free from every state with V > 0".into(),
-            looping.is_empty(),
-            seen,
-        )
+            .collect()
     }
 
     /// A fresh learner of this scenario's task, parameters and reward model:

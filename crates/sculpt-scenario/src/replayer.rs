@@ -3,14 +3,20 @@
 //! (an advisor) drives step by step.
 
 use sculpt_advice::Advice;
-use sculpt_learn::{Counts, ExploreParams, LearnError, Probabilities, TaskLearner, explore};
+use sculpt_learn::{Counts, Exploration, ExploreParams, LearnError, Probabilities, TaskLearner};
 use sculpt_topo::Simulator;
 
 use crate::{Phase, ProbabilitySource, Scenario, ScenarioError, Step};
 
 /// A scenario's learner part way through a timeline: the learner, the
-/// simulator and its counts (P learnt) or the known P, the advice given and
-/// the phases snapshot so far.
+/// simulator, the exploration (its random stream, the features seen and
+/// the counts: P learnt) or the known P, the advice given and the phases
+/// snapshot so far.
+///
+/// Every `Explore` step continues one [`Exploration`]: its random stream
+/// and its memory of the features seen go on from the step before (the
+/// convergence run between them is the only difference from exploring
+/// their episodes in one step).
 ///
 /// Stepping it through `scenario.timeline` is exactly
 /// [`Scenario::replay`]; any other sequence of [`Step`]s (one an advisor
@@ -35,11 +41,10 @@ pub struct Replayer<'s> {
     scenario: &'s Scenario,
     learner: TaskLearner<'s>,
     sim: Simulator<'s>,
-    counts: Counts,
-    /// P, when the scenario states it; else the counts' estimate is P.
+    /// The one exploration every `Explore` step continues.
+    exploration: Exploration,
+    /// P, when the scenario states it; else the exploration's estimate is P.
     known: Option<Probabilities>,
-    /// The exploration schedule (its `episodes` set per step).
-    schedule: ExploreParams,
     advice: Vec<Advice>,
     phases: Vec<Phase>,
     /// Whether phases are kept in `phases` (an interactive caller that
@@ -70,13 +75,14 @@ impl<'s> Replayer<'s> {
         let sim = Simulator::new(&scenario.world, scenario.execution.clone(), scenario.seed)
             .map_err(|e| places.world(e))?;
         let counts = Counts::new(&scenario.graph, prior.0, prior.1).map_err(fail)?;
+        let exploration =
+            Exploration::new(&scenario.world, counts, scenario.target, &schedule).map_err(fail)?;
         Ok(Replayer {
             scenario,
             learner,
             sim,
-            counts,
+            exploration,
             known,
-            schedule,
             advice: Vec::new(),
             phases: Vec::new(),
             keep_phases: true,
@@ -120,41 +126,40 @@ impl<'s> Replayer<'s> {
         }
     }
 
-    /// `step(&Step::Explore(episodes, label))`, calling `progress(done, of)`
-    /// as it goes: the phase is exactly the `Explore` step's.
-    ///
-    /// Progress is reported per chunk of episodes, and the episodes run as
-    /// one chunk: `progress(0, episodes)` before, `progress(episodes,
-    /// episodes)` after the exploration, then the convergence run. One
-    /// [`sculpt_learn::explore`] call seeds its exploration stream and
-    /// starts its record of the features seen afresh, so splitting the
-    /// episodes over several calls would explore differently from the
-    /// one-shot step; finer progress needs a resumable exploration in
-    /// `sculpt-learn`.
+    /// `step(&Step::Explore(episodes, label))`, in `chunks` parts (at
+    /// least 1) with `progress(done, of, learner)` after each (and
+    /// `progress(0, episodes, learner)` before the first): the phase is
+    /// exactly the `Explore` step's, since an [`Exploration`] cut into
+    /// parts explores as it does in one go. The learner passed is part way
+    /// through the exploration (not converged), for a caller that shows the
+    /// route as P is learnt.
     ///
     /// # Errors
     /// As [`Replayer::step`].
     pub fn explore_with_progress(
         &mut self,
         episodes: usize,
+        chunks: usize,
         label: &str,
-        progress: &mut dyn FnMut(usize, usize),
+        progress: &mut dyn FnMut(usize, usize, &TaskLearner<'s>),
     ) -> Result<Phase, LearnError> {
-        progress(0, episodes);
-        self.explore(episodes)?;
-        progress(episodes, episodes);
+        let chunk = episodes.div_ceil(chunks.max(1)).max(1);
+        let mut done = 0;
+        progress(0, episodes, &self.learner);
+        while done < episodes {
+            let n = chunk.min(episodes - done);
+            self.explore(n)?;
+            done += n;
+            progress(done, episodes, &self.learner);
+        }
         self.converge(label)
     }
 
-    /// `episodes` ε-greedy episodes from the start, as an `Explore` step
-    /// runs them before it converges.
+    /// `episodes` more ε-greedy episodes of the exploration, as an
+    /// `Explore` step runs them before it converges.
     fn explore(&mut self, episodes: usize) -> Result<(), LearnError> {
-        let params = ExploreParams {
-            episodes,
-            ..self.schedule
-        };
-        let (l, sim, counts) = (&mut self.learner, &mut self.sim, &mut self.counts);
-        explore(l, sim, counts, self.scenario.target, &params, None)?;
+        let (l, sim) = (&mut self.learner, &mut self.sim);
+        self.exploration.run(l, sim, episodes)?;
         Ok(())
     }
 
@@ -180,7 +185,7 @@ impl<'s> Replayer<'s> {
     pub fn probabilities(&self) -> Probabilities {
         self.known
             .clone()
-            .unwrap_or_else(|| self.counts.probabilities(&self.scenario.graph))
+            .unwrap_or_else(|| self.exploration.probabilities(&self.scenario.graph))
     }
 
     /// Takes the learner's per-sweep history of the tracked pairs so far
@@ -209,7 +214,14 @@ impl<'s> Replayer<'s> {
 
     /// Controller executions so far (P learnt; 0 with P known).
     pub fn executions(&self) -> u64 {
-        self.counts.executions()
+        self.exploration.counts().executions()
+    }
+
+    /// The exploration every `Explore` step continues (with P known too:
+    /// its episodes then learn on its own estimate, and converge on the
+    /// known P).
+    pub fn exploration(&self) -> &Exploration {
+        &self.exploration
     }
 
     /// The scenario being replayed.
@@ -230,7 +242,7 @@ impl<'s> Replayer<'s> {
             p,
             &self.advice,
             converged,
-            self.counts.executions(),
+            self.exploration.counts().executions(),
         )
     }
 }

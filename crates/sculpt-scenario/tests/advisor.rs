@@ -92,13 +92,15 @@ fn exploring_with_progress_is_the_explore_step() {
                 Step::Explore(episodes, label) => {
                     let mut calls = Vec::new();
                     let phase = shown
-                        .explore_with_progress(*episodes, label, &mut |done, of| {
+                        .explore_with_progress(*episodes, 7, label, &mut |done, of, _| {
                             calls.push((done, of))
                         })
                         .unwrap();
+                    // Before, then after each of 7 chunks, strictly growing.
+                    assert_eq!(calls.len(), 8, "{calls:?}");
                     assert_eq!(calls.first(), Some(&(0, *episodes)));
                     assert_eq!(calls.last(), Some(&(*episodes, *episodes)));
-                    assert!(calls.windows(2).all(|w| w[0].0 <= w[1].0));
+                    assert!(calls.windows(2).all(|w| w[0].0 < w[1].0));
                     Some(phase)
                 }
                 step => shown.step(step).unwrap(),
@@ -265,4 +267,39 @@ fn a_session_is_saved_with_its_own_timeline() {
         r.step(step).unwrap();
     }
     assert_eq!(saved.replay().unwrap().phases, r.phases());
+}
+
+/// `learnt-p.ron` with another ε and timeline.
+fn learnt_p_with(epsilon: f64, timeline: &str) -> Scenario {
+    let path = root().join("scenarios/learnt-p.ron");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let text = text
+        .replace("epsilon: 0.2", &format!("epsilon: {epsilon:?}"))
+        .replace(r#"Explore(300, "explored"),"#, timeline);
+    Scenario::parse(&text, &path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The `Explore` steps of a timeline are one exploration: the second
+/// continues the random stream (and the counts) of the first. With ε = 1
+/// the robot's choices do not depend on what it learnt, so two steps of 40
+/// record exactly the executions one step of 80 does — the convergence run
+/// between them changes Q, never the stream. (A restarted stream, as
+/// before schema version 2, would repeat the first 40 episodes' choices.)
+#[test]
+fn explore_steps_continue_one_exploration() {
+    let counts = |s: &Scenario| {
+        let mut r = Replayer::new(s).unwrap();
+        for step in &s.timeline {
+            r.step(step).unwrap();
+        }
+        r.exploration().counts().clone()
+    };
+    let two = learnt_p_with(1.0, r#"Explore(40, "a"), Explore(40, "explored"),"#);
+    let one = learnt_p_with(1.0, r#"Explore(80, "explored"),"#);
+    assert_eq!(counts(&two), counts(&one));
+    // With ε < 1 the convergence between the steps can change the greedy
+    // choices, so the two differ (and neither restarts).
+    let two = learnt_p_with(0.2, r#"Explore(40, "a"), Explore(40, "explored"),"#);
+    let first_twice = learnt_p_with(0.2, r#"Explore(40, "a"), Converge("explored"),"#);
+    assert!(counts(&two).executions() > counts(&first_twice).executions());
 }

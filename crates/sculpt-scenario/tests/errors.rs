@@ -92,7 +92,7 @@ fn cases() -> Vec<(&'static str, String, &'static str)> {
         (
             "unknown-via.ron",
             with(&[(r#""hall-w")"#, r#"‸"hall-x")"#)]),
-            r#"{file}:{at}: unknown via-point "hall-x", did you mean "hall-n" or "hall-w" or "hall-e"? (hint: via-points are declared by the world's points file, via_points and auto_linkage)"#,
+            r#"{file}:{at}: unknown via-point "hall-x", did you mean "hall-e" or "hall-n" or "hall-s"? (hint: via-points are declared by the world's points file, via_points and auto_linkage)"#,
         ),
         (
             // The advice is named in a comment above the timeline first.
@@ -268,7 +268,7 @@ fn cases() -> Vec<(&'static str, String, &'static str)> {
                 r#"("b", ReachesTarget)"#,
                 r#"("b", GreedyPath(["start", "hall-w", ‸"hall-q"]))"#,
             )]),
-            r#"{file}:{at}: unknown via-point "hall-q", did you mean "hall-n" or "hall-w" or "hall-e"? (hint: via-points are declared by the world's points file, via_points and auto_linkage)"#,
+            r#"{file}:{at}: unknown via-point "hall-q", did you mean "hall-e" or "hall-n" or "hall-s"? (hint: via-points are declared by the world's points file, via_points and auto_linkage)"#,
         ),
         (
             "epsilon.ron",

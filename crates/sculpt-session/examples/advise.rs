@@ -5,7 +5,7 @@
 //! `cargo run -p sculpt-session --example advise`
 
 use sculpt_scenario::Scenario;
-use sculpt_session::{AdviceRequest, Opening, Session, SessionLimits};
+use sculpt_session::{Opening, Recommendation, Session, SessionLimits};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.ron");
@@ -18,11 +18,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .expect("the paper scenario has a task");
         eprintln!("{what:<28} {}", l.route.states.join(" → "));
         for n in &l.neutralised {
-            eprintln!("{:<28} ({}, a^{}): {}", "", n.from, n.to, n.reason);
+            eprintln!(
+                "{:<28} ({}, a^{}): {}",
+                "", n.held.state, n.held.action, n.text
+            );
         }
     };
-    let pair = |f: &str, t: &str| AdviceRequest::Pair {
-        pair: [f.into(), t.into()],
+    let pair = |f: &str, t: &str| Recommendation::Pair {
+        state: f.into(),
+        action: t.into(),
     };
     show(&session, "no advice: route (a)");
     session.advise(&pair("start", "west-office"))?;

@@ -8,7 +8,9 @@
 //! `cargo xtask run` to the same route. Undo drops the last step (the
 //! learner returns to its state before it, kept as a checkpoint); redo
 //! gives it again. [`Session::snapshot`] is the whole state by via-point
-//! names, as the browser advisor draws it.
+//! names, as the browser advisor draws it, in the vocabulary of
+//! [`sculpt_scenario::by_name`] (routes, recommendations, neutralised
+//! recommendations).
 //!
 //! # What is exact
 //!
@@ -35,13 +37,13 @@
 //!
 //! # Example
 //! ```
-//! use sculpt_scenario::Scenario;
-//! use sculpt_session::{AdviceRequest, Opening, Session, SessionLimits};
+//! use sculpt_scenario::{Recommendation, Scenario};
+//! use sculpt_session::{Opening, Session, SessionLimits};
 //!
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.ron");
 //! let scenario = Scenario::load(path)?;
 //! let mut session = Session::open(&scenario, Opening::Fresh, &SessionLimits::default())?;
-//! let pair = |f: &str, t: &str| AdviceRequest::Pair { pair: [f.into(), t.into()] };
+//! let pair = |f: &str, t: &str| Recommendation::Pair { state: f.into(), action: t.into() };
 //! session.advise(&pair("start", "west-office"))?;
 //! let route = |s: &Session<'_>| s.snapshot(false).learning.unwrap().route.states;
 //! assert_eq!(route(&session), ["start", "west-office", "hall-w", "hall-s", "target"]);
@@ -65,3 +67,5 @@ pub use crate::draft::Draft;
 pub use crate::error::SessionError;
 pub use crate::session::{Opening, Session, SessionLimits};
 pub use crate::view::*;
+// The by-name vocabulary the views are written in.
+pub use sculpt_scenario::{Neutralised, Recommendation, Route, RouteEnd};

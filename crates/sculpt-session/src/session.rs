@@ -4,7 +4,9 @@ use std::collections::HashMap;
 
 use sculpt_advice::{Advice, AdviceError, PairId, StateId};
 use sculpt_learn::{LearnError, PathEnd};
-use sculpt_scenario::{Check, Expectation, Phase, Replayer, Scenario, Step};
+use sculpt_scenario::{
+    Check, Expectation, Neutralised, Phase, Recommendation, Replayer, Route, Scenario, Step,
+};
 
 use crate::SessionError;
 use crate::curves::Curves;
@@ -50,7 +52,7 @@ enum Action {
     /// The scenario's first phase (or a fresh convergence).
     Start,
     /// A recommendation, by names and resolved.
-    Advise(AdviceRequest, Advice),
+    Advise(Recommendation, Advice),
     /// Exploration episodes.
     Explore(usize),
     /// A later group of the loaded scenario's timeline.
@@ -63,8 +65,8 @@ enum Action {
 const SPARSE: usize = 16;
 const RECENT: usize = 16;
 
-/// An exploration request runs as at most this many `Explore` steps, with
-/// progress after each.
+/// An exploration request (one `Explore` step) runs in at most this many
+/// chunks, with progress after each.
 const EXPLORE_CHUNKS: usize = 20;
 
 /// A timeline step, and (for some steps) the learner's state after it.
@@ -75,7 +77,7 @@ struct Checkpoint<'s> {
     /// The scenario steps it replays, ending with a phase step.
     steps: Vec<Step>,
     /// The greedy route after it.
-    route: RouteView,
+    route: Route,
     /// Whether its convergence run met the tolerance.
     converged: bool,
     /// The replayer and the curves after it, if this checkpoint keeps
@@ -114,7 +116,7 @@ pub struct Session<'s> {
     redo: Vec<Undone>,
     revision: u64,
     world_revision: u64,
-    previous_route: Option<RouteView>,
+    previous_route: Option<Route>,
     world: WorldView,
     index: HashMap<String, StateId>,
 }
@@ -212,7 +214,7 @@ impl<'s> Session<'s> {
     /// # Errors
     /// An unknown via-point, a pair whose action is not applicable, a state
     /// that cannot be reached, a full timeline; the learner refusing.
-    pub fn advise(&mut self, request: &AdviceRequest) -> Result<(), SessionError> {
+    pub fn advise(&mut self, request: &Recommendation) -> Result<(), SessionError> {
         self.check_room()?;
         let advice = self.resolve(request)?;
         let label = self.label("advice");
@@ -227,12 +229,12 @@ impl<'s> Session<'s> {
     /// `progress(done, of)` as they run, and re-converges. Clears the redo
     /// list.
     ///
-    /// The episodes run in up to 20 chunks, each an `Explore` step of the
-    /// saved timeline (label `explore-N-1`, `explore-N-2`, …, the last
-    /// `explore-N`) converged after it, so the progress is real and a replay
-    /// of the saved scenario explores exactly as the session did. (One
-    /// `Explore(n)` step and the same `n` episodes in chunks are different
-    /// random explorations.)
+    /// The request is one `Explore(episodes)` step of the saved timeline
+    /// (label `explore-N`), converged after it. It runs in up to 20 chunks
+    /// with progress after each; an exploration cut into chunks explores
+    /// exactly as in one go (`sculpt_learn::Exploration`), so a replay of
+    /// the saved scenario explores exactly as the session did, and the
+    /// stream continues from the session's earlier explorations.
     ///
     /// # Errors
     /// [`SessionError::NothingToExplore`] when P is known; a count of 0 or
@@ -246,15 +248,16 @@ impl<'s> Session<'s> {
     }
 
     /// [`Session::explore`], passing also the greedy route after each chunk
-    /// (`None` before the first), so a front end can draw the route as P is
-    /// learnt.
+    /// (`None` before the first; part way through the exploration, before
+    /// the step's convergence run), so a front end can draw the route as P
+    /// is learnt.
     ///
     /// # Errors
     /// As [`Session::explore`].
     pub fn explore_with_routes(
         &mut self,
         episodes: usize,
-        progress: &mut dyn FnMut(usize, usize, Option<&RouteView>),
+        progress: &mut dyn FnMut(usize, usize, Option<&Route>),
     ) -> Result<(), SessionError> {
         if !self.probabilities_learnt() {
             return Err(SessionError::NothingToExplore);
@@ -268,38 +271,32 @@ impl<'s> Session<'s> {
         }
         self.check_room()?;
         let label = self.label("explore");
-        // In up to EXPLORE_CHUNKS chunks, each an `Explore` step of its own
-        // (so progress is real and the saved timeline replays them as
-        // given); the last carries the step's label.
-        let chunk = episodes.div_ceil(EXPLORE_CHUNKS);
+        let step = Step::Explore(episodes, label.clone());
         let mut replayer = self.current.clone();
         let mut curves = self.curves.clone();
-        let (mut steps, mut done, mut phase) = (Vec::new(), 0, None);
-        progress(0, episodes, None);
-        while done < episodes {
-            let n = chunk.min(episodes - done);
-            done += n;
-            let part = if done == episodes {
-                label.clone()
-            } else {
-                format!("{label}-{}", steps.len() + 1)
-            };
-            let step = Step::Explore(n, part);
-            let chunk_phase = self.run(
-                &mut replayer,
-                &mut curves,
-                std::slice::from_ref(&step),
-                false,
-            )?;
-            steps.push(step);
-            if let Some(p) = &chunk_phase {
-                progress(done, episodes, Some(&route_view(self.scenario, p)));
-            }
-            phase = chunk_phase;
-        }
-        let phase = phase.expect("at least one episode");
-        let action = Action::Explore(episodes);
-        self.commit(action, steps, (replayer, curves), phase, None);
+        let (scenario, start) = (self.scenario, self.scenario.task.start);
+        let result = replayer.explore_with_progress(
+            episodes,
+            EXPLORE_CHUNKS,
+            &label,
+            &mut |done, of, learner| {
+                if done == 0 {
+                    progress(0, of, None);
+                } else {
+                    let path = learner.greedy_path(start);
+                    progress(done, of, Some(&route_of(scenario, &path.states, path.end)));
+                }
+            },
+        );
+        curves.absorb(&replayer.take_history());
+        let phase = result.map_err(|e| self.refused(e, false))?;
+        self.commit(
+            Action::Explore(episodes),
+            vec![step],
+            (replayer, curves),
+            phase,
+            None,
+        );
         self.redo.clear();
         Ok(())
     }
@@ -570,7 +567,7 @@ impl<'s> Session<'s> {
         self.changed(route);
     }
 
-    fn changed(&mut self, before: RouteView) {
+    fn changed(&mut self, before: Route) {
         self.previous_route = Some(before);
         self.revision += 1;
     }
@@ -588,10 +585,10 @@ impl<'s> Session<'s> {
             .ok_or_else(|| unknown(name, self.index.keys()))
     }
 
-    fn resolve(&self, request: &AdviceRequest) -> Result<Advice, SessionError> {
+    fn resolve(&self, request: &Recommendation) -> Result<Advice, SessionError> {
         match request {
-            AdviceRequest::Pair { pair: [from, to] } => {
-                let (s, t) = (self.state(from)?, self.state(to)?);
+            Recommendation::Pair { state, action } => {
+                let (s, t) = (self.state(state)?, self.state(action)?);
                 if self.scenario.graph.pair(s, t).is_none() {
                     return Err(self.not_applicable(s, t));
                 }
@@ -600,7 +597,7 @@ impl<'s> Session<'s> {
                     target: t,
                 })
             }
-            AdviceRequest::State { state, from } => {
+            Recommendation::State { state, from } => {
                 let s = self.state(state)?;
                 let f = from.as_deref().map(|f| self.state(f)).transpose()?;
                 if f.unwrap_or(self.scenario.task.start) == s {
@@ -613,17 +610,8 @@ impl<'s> Session<'s> {
         }
     }
 
-    fn request_of(&self, advice: &Advice) -> AdviceRequest {
-        let name = |s: StateId| self.name(s).to_string();
-        match *advice {
-            Advice::Pair { state, target } => AdviceRequest::Pair {
-                pair: [name(state), name(target)],
-            },
-            Advice::State { state, from } => AdviceRequest::State {
-                state: name(state),
-                from: from.map(name),
-            },
-        }
+    fn request_of(&self, advice: &Advice) -> Recommendation {
+        self.scenario.recommendation(advice)
     }
 
     fn not_applicable(&self, s: StateId, t: StateId) -> SessionError {
@@ -660,7 +648,7 @@ impl<'s> Session<'s> {
 
     // ---- views ----
 
-    fn route(&self) -> RouteView {
+    fn route(&self) -> Route {
         route_view(self.scenario, &self.phase)
     }
 
@@ -719,7 +707,9 @@ impl<'s> Session<'s> {
         let name = |s: StateId| self.name(s).to_string();
         (0..graph.pair_count())
             .map(|k| PairId(k as u32))
-            .filter(|&k| learner.bias().get(k) > 0 && learner.greedy_pair(graph.source(k)) != Some(k))
+            .filter(|&k| {
+                learner.bias().get(k) > 0 && learner.greedy_pair(graph.source(k)) != Some(k)
+            })
             .map(|k| {
                 let (s, t) = (graph.source(k), graph.target(k));
                 let greedy = learner.greedy_pair(s).map(|g| graph.target(g));
@@ -729,30 +719,17 @@ impl<'s> Session<'s> {
                     .rev()
                     .find_map(|c| c.closes.as_ref().filter(|(p, _)| *p == k))
                     .map(|(_, cycle)| cycle.iter().map(|&x| name(x)).collect::<Vec<_>>());
-                let (r, (_, upper)) = (learner.user_reward(k), learner.bounds(k));
-                let held = format!(
-                    "the bound holds r_v({}, a^{}) = {r:.4} below U = {upper:.4}",
-                    name(s),
-                    name(t)
-                );
-                let reason = match (&loop_closed, greedy) {
-                    (Some(cycle), _) => format!(
-                        "neutralised by the bound: when it was given, following it would have closed the loop {}; {held}",
-                        cycle.join(" → ")
-                    ),
-                    (None, Some(g)) => format!(
-                        "neutralised by the bound: a^{} stays greedy at {}; {held}",
-                        name(g),
-                        name(s)
-                    ),
-                    (None, None) => format!("neutralised by the bound; {held}"),
+                let held = Neutralised {
+                    state: name(s),
+                    action: name(t),
+                    greedy: greedy.map(name),
+                    closes_loop: loop_closed,
+                    user_reward: learner.user_reward(k),
+                    upper_bound: learner.bounds(k).1,
                 };
                 NeutralisedView {
-                    from: name(s),
-                    to: name(t),
-                    greedy: greedy.map(name),
-                    loop_closed,
-                    reason,
+                    text: held.to_string(),
+                    held,
                 }
             })
             .collect()
@@ -798,21 +775,18 @@ impl<'s> Session<'s> {
             Step::Converge(label) => format!("converge ({label})"),
             Step::Sweeps(n) => format!("{n} sweeps"),
             Step::Explore(n, label) => format!("explore {n} episodes ({label})"),
-            Step::Advise(a) => format!("advise {}", self.scenario.describe(a)),
+            Step::Advise(a) => format!("advise {}", self.scenario.recommendation(a)),
         }
     }
 }
 
-fn route_view(scenario: &Scenario, phase: &Phase) -> RouteView {
-    let name = |s: StateId| scenario.state_name(s).to_string();
-    RouteView {
-        states: phase.greedy_path.iter().map(|&s| name(s)).collect(),
-        end: match phase.end {
-            PathEnd::Goal => RouteEndView::Goal,
-            PathEnd::Loop(s) => RouteEndView::Loop { at: name(s) },
-            PathEnd::DeadEnd => RouteEndView::DeadEnd,
-        },
-    }
+fn route_view(scenario: &Scenario, phase: &Phase) -> Route {
+    route_of(scenario, &phase.greedy_path, phase.end)
+}
+
+/// A greedy route by via-point names.
+fn route_of(scenario: &Scenario, states: &[StateId], end: PathEnd) -> Route {
+    scenario.route(states, end)
 }
 
 /// Splits a scenario's timeline into groups that each end with a phase

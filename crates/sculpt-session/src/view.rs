@@ -4,13 +4,14 @@
 //! them with their schema.
 
 use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
+use sculpt_scenario::{Neutralised, Recommendation, Route};
+use serde::Serialize;
 
 /// A global grid cell `[row, col]`, `(0, 0)` top-left.
 pub type CellView = [usize; 2];
 
 /// Everything about a session at one revision.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct Snapshot {
     /// Increases by one with every change of the session (advice, undo,
     /// redo, exploration, an edit of the world or the task).
@@ -36,7 +37,7 @@ pub struct Snapshot {
 }
 
 /// The scenario a session was opened on.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct ScenarioView {
     /// Its name.
     pub name: String,
@@ -46,7 +47,7 @@ pub struct ScenarioView {
 
 /// The world: the occupancy grid, its maps, via-points, features and the
 /// controllers' paths.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct WorldView {
     /// Grid rows.
     pub rows: usize,
@@ -66,7 +67,7 @@ pub struct WorldView {
 }
 
 /// One map of the world.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct MapView {
     /// Its index in the tiling (row-major).
     pub index: usize,
@@ -77,7 +78,7 @@ pub struct MapView {
 }
 
 /// A via-point of the world.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct ViaPointView {
     /// Its name.
     pub name: String,
@@ -90,7 +91,7 @@ pub struct ViaPointView {
 }
 
 /// A visual feature of the world.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct FeatureView {
     /// Its name.
     pub name: String,
@@ -99,7 +100,7 @@ pub struct FeatureView {
 }
 
 /// The controller of one pair and its path.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct PairPathView {
     /// The state `s`.
     pub from: String,
@@ -112,7 +113,7 @@ pub struct PairPathView {
 }
 
 /// The task being learnt.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct TaskView {
     /// The start via-point.
     pub start: String,
@@ -129,7 +130,7 @@ pub struct TaskView {
 }
 
 /// What the task aims for.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum TargetView {
     /// A via-point.
@@ -148,13 +149,13 @@ pub enum TargetView {
 }
 
 /// What has been learnt at the current revision.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct LearningView {
     /// The greedy route from the start.
-    pub route: RouteView,
+    pub route: Route,
     /// The route before the last change, drawn faint (`None` at the first
     /// revision).
-    pub previous_route: Option<RouteView>,
+    pub previous_route: Option<Route>,
     /// Sweeps run so far.
     pub sweeps: usize,
     /// Whether the last convergence run met the tolerance.
@@ -178,32 +179,8 @@ pub struct LearningView {
     pub curves: Vec<CurveView>,
 }
 
-/// A greedy route.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-pub struct RouteView {
-    /// The via-points visited, the start first.
-    pub states: Vec<String>,
-    /// How it ends.
-    pub end: RouteEndView,
-}
-
-/// How a greedy route ends.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum RouteEndView {
-    /// At a goal.
-    Goal,
-    /// It comes back to this via-point: a loop.
-    Loop {
-        /// The via-point it returns to.
-        at: String,
-    },
-    /// At a via-point with no applicable action.
-    DeadEnd,
-}
-
 /// One via-point's value.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct StateView {
     /// Its name.
     pub name: String,
@@ -216,7 +193,7 @@ pub struct StateView {
 }
 
 /// One pair's numbers.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct PairView {
     /// The state `s`.
     pub from: String,
@@ -238,25 +215,21 @@ pub struct PairView {
     pub upper: f64,
 }
 
-/// A recommendation held at its bound.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+/// A recommendation held at its bound: the typed cause
+/// ([`sculpt_scenario::Neutralised`], flattened) and its sentence, rendered
+/// by the scenario layer's `Display` (the one place the English is made).
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct NeutralisedView {
-    /// The state `s` of the recommended pair.
-    pub from: String,
-    /// The target `t` of its action.
-    pub to: String,
-    /// The greedy action's target at `s` instead.
-    pub greedy: Option<String>,
-    /// When following the recommendation would have closed a loop when it
-    /// was given (the greedy route from `t` then came back to `s`: the
-    /// paper's Figure 3), that loop, `s` first and last.
-    pub loop_closed: Option<Vec<String>>,
-    /// In words.
-    pub reason: String,
+    /// The recommended pair, the greedy action that stays, the loop it
+    /// would have closed, its user reward and the bound.
+    #[serde(flatten)]
+    pub held: Neutralised,
+    /// In words: `neutralised by the bound: …`.
+    pub text: String,
 }
 
 /// The per-sweep history of one advised pair.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct CurveView {
     /// The state `s`.
     pub from: String,
@@ -271,7 +244,7 @@ pub struct CurveView {
 }
 
 /// The timeline: the steps given, and the steps undone that can be redone.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct TimelineView {
     /// The steps in effect, oldest first. The first (the initial
     /// convergence, or the loaded scenario's first phase) cannot be undone.
@@ -283,18 +256,18 @@ pub struct TimelineView {
 }
 
 /// One step of the timeline.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct StepView {
     /// Its label (the phase label in a saved scenario).
     pub label: String,
     /// What it did.
     pub action: ActionView,
     /// The greedy route after it (`None` while there is no task).
-    pub route: Option<RouteView>,
+    pub route: Option<Route>,
 }
 
 /// What a timeline step did.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ActionView {
     /// Learning from the scenario's start (or its first phase).
@@ -302,7 +275,7 @@ pub enum ActionView {
     /// A recommendation.
     Advice {
         /// The recommendation.
-        advice: AdviceRequest,
+        advice: Recommendation,
     },
     /// Episodes of exploration (P learnt).
     Explore {
@@ -313,27 +286,5 @@ pub enum ActionView {
     Scenario {
         /// Each step, e.g. `advise pair (start, a^west-office)`.
         steps: Vec<String>,
-    },
-}
-
-/// A recommendation by via-point names, as the advisor gives it:
-/// `{"pair": [FROM, TO]}` recommends the pair `(FROM, a^TO)`;
-/// `{"state": S}` recommends via-point `S` (the pairs of the fewest-hops
-/// path to it from the start), `{"state": S, "from": F}` from `F`.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
-#[serde(untagged)]
-pub enum AdviceRequest {
-    /// Recommend the pair `(FROM, a^TO)`.
-    Pair {
-        /// `[FROM, TO]`.
-        pair: [String; 2],
-    },
-    /// Recommend a via-point.
-    State {
-        /// The via-point.
-        state: String,
-        /// Where the path to it starts (default: the task's start).
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        from: Option<String>,
     },
 }

@@ -11,9 +11,10 @@ fn bundled(name: &str) -> Scenario {
     Scenario::load(path).expect("bundled scenario loads")
 }
 
-fn pair(f: &str, t: &str) -> AdviceRequest {
-    AdviceRequest::Pair {
-        pair: [f.into(), t.into()],
+fn pair(f: &str, t: &str) -> Recommendation {
+    Recommendation::Pair {
+        state: f.into(),
+        action: t.into(),
     }
 }
 
@@ -47,22 +48,23 @@ fn the_papers_advice_gives_b_then_c_and_undo_brings_b_back() {
     s.advise(&pair("hall-w", "start")).unwrap();
     let c = learning(&s);
     assert_eq!(c.route.states, C);
-    assert_eq!(c.route.end, RouteEndView::Goal);
+    assert_eq!(c.route.end, RouteEnd::Goal);
     assert_eq!(c.previous_route.unwrap().states, B);
     // Figure 3 made visible: the recommendation is held at its bound, and
     // following it would close the loop.
     assert_eq!(c.neutralised.len(), 1, "{:?}", c.neutralised);
-    let n = &c.neutralised[0];
-    assert_eq!((n.from.as_str(), n.to.as_str()), ("hall-w", "start"));
+    let n = &c.neutralised[0].held;
+    assert_eq!((n.state.as_str(), n.action.as_str()), ("hall-w", "start"));
     assert_eq!(
-        n.loop_closed.as_deref().unwrap(),
+        n.closes_loop.as_deref().unwrap(),
         ["hall-w", "start", "west-office", "hall-w"]
     );
+    assert_eq!(n.greedy.as_deref(), Some("hall-s"));
     assert!(
-        n.reason.starts_with("neutralised by the bound"),
-        "{}",
-        n.reason
+        n.user_reward > 0.0 && n.user_reward < n.upper_bound,
+        "{n:?}"
     );
+    assert_eq!(c.neutralised[0].text, n.to_string());
     assert_eq!(s.revision(), 2);
     s.undo().unwrap();
     assert_eq!(route(&s), B);
@@ -137,7 +139,7 @@ fn a_saved_session_replays_to_the_same_route_and_numbers() {
     let paper = bundled("paper");
     let mut s = open(&paper);
     s.advise(&pair("start", "west-office")).unwrap();
-    s.advise(&AdviceRequest::State {
+    s.advise(&Recommendation::State {
         state: "hall-s".into(),
         from: Some("west-office".into()),
     })
@@ -204,7 +206,7 @@ fn refusals_name_the_via_points() {
     );
     assert!(e.to_string().contains("a^west-office"), "{e}");
     let e = s
-        .advise(&AdviceRequest::State {
+        .advise(&Recommendation::State {
             state: "start".into(),
             from: None,
         })
@@ -305,7 +307,7 @@ fn a_draft_becomes_a_session() {
     let r = route(&s);
     assert_eq!(r.first().unwrap(), "west");
     assert_eq!(r.last().unwrap(), "east");
-    assert_eq!(learning(&s).route.end, RouteEndView::Goal);
+    assert_eq!(learning(&s).route.end, RouteEnd::Goal);
 }
 
 #[test]
@@ -384,7 +386,7 @@ fn undo_far_back_replays_from_a_sparse_checkpoint_exactly() {
     // step 5 replays from the sparse checkpoint at 0 (or 16) forward.
     let paper = bundled("paper");
     let mut s = open(&paper);
-    let advice: Vec<AdviceRequest> = (0..40)
+    let advice: Vec<Recommendation> = (0..40)
         .map(|i| {
             let (f, t) = PAIRS[i % PAIRS.len()];
             pair(f, t)
@@ -427,8 +429,16 @@ fn a_saved_exploration_replays_exactly() {
     s.explore(45, &mut |_, _| calls += 1).unwrap();
     // 45 episodes in chunks of 3: progress before and after each of 15.
     assert_eq!(calls, 16);
+    // One request is one `Explore(45)` step, however many chunks it ran in;
+    // a second request continues the same exploration (its stream and
+    // counts), and the saved timeline replays both exactly.
+    s.explore(20, &mut |_, _| {}).unwrap();
     let ron = s.to_ron().unwrap();
-    assert_eq!(ron.matches("Explore(").count(), 15, "{ron}");
+    assert_eq!(ron.matches("Explore(").count(), 2, "{ron}");
+    assert!(
+        ron.contains("Explore(45,") && ron.contains("Explore(20,"),
+        "{ron}"
+    );
     let saved = Scenario::parse_uploaded(&ron, "saved.ron").unwrap();
     let replay = saved.replay().unwrap();
     assert!(replay.passed(), "{:?}", replay.verdicts);
@@ -438,6 +448,11 @@ fn a_saved_exploration_replays_exactly() {
         assert_eq!(row.q.to_bits(), p.q.to_bits());
         assert_eq!(row.p.to_bits(), p.p.to_bits());
     }
+    // Deterministic: the same requests give the same state, bit for bit.
+    let mut again = open(&learnt);
+    again.explore(45, &mut |_, _| {}).unwrap();
+    again.explore(20, &mut |_, _| {}).unwrap();
+    assert_eq!(learning(&again).pairs, learning(&s).pairs);
 }
 
 #[test]
@@ -627,4 +642,21 @@ fn a_long_unknown_name_gets_no_hint_and_is_shortened() {
     assert_eq!(e.code(), "unknown_via_point");
     assert!(e.hint().is_none());
     assert!(e.to_string().len() < 200, "{}", e.to_string().len());
+}
+
+/// The hint for an unknown via-point does not depend on the order of the
+/// session's name index (a `HashMap`, whose order differs from one session
+/// to the next): ranked by edit distance, ties by name.
+#[test]
+fn hints_for_a_typo_are_the_same_in_every_session() {
+    let paper = bundled("paper");
+    for _ in 0..20 {
+        let mut s = open(&paper);
+        match s.advise(&pair("hall-x", "start")).unwrap_err() {
+            SessionError::UnknownViaPoint { known, .. } => {
+                assert_eq!(known, ["hall-e", "hall-n", "hall-s"]);
+            }
+            e => panic!("{e}"),
+        }
+    }
 }

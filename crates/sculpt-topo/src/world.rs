@@ -619,18 +619,26 @@ impl World {
 /// a hint).
 pub const HINTED_NAME_LEN: usize = 64;
 
-/// Up to three of `known` (in their order) close to `name`, for a "did you
-/// mean" hint: containing it, contained in it, or within an edit distance
-/// of a third of its length. None for a name over [`HINTED_NAME_LEN`]
-/// characters.
+/// Up to three of `known` close to `name`, for a "did you mean" hint:
+/// containing it, contained in it, or within an edit distance of a third
+/// of its length. Ranked by edit distance, ties by name (so the hint does
+/// not depend on the order `known` comes in), each name once. None for a
+/// name over [`HINTED_NAME_LEN`] characters.
 pub fn closest_names<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
     if name.chars().count() > HINTED_NAME_LEN {
         return Vec::new();
     }
-    let near = |k: &str| {
-        k.contains(name) || name.contains(k) || edit_distance(k, name) <= (name.len() / 3).max(1)
-    };
-    known.into_iter().filter(|k| near(k)).take(3).collect()
+    let within = (name.len() / 3).max(1);
+    let mut near: Vec<(usize, &str)> = known
+        .into_iter()
+        .filter_map(|k| {
+            let d = edit_distance(k, name);
+            (d <= within || k.contains(name) || name.contains(k)).then_some((d, k))
+        })
+        .collect();
+    near.sort_unstable();
+    near.dedup();
+    near.into_iter().take(3).map(|(_, k)| k).collect()
 }
 
 fn unknown<'a>(kind: ItemKind, name: &str, known: impl Iterator<Item = &'a str>) -> TopoError {
@@ -1041,5 +1049,54 @@ mod tests {
             d1.field_of(ViaPointId(3)).unwrap().goals().cells(),
             [Cell::new(3, 1)]
         );
+    }
+
+    /// Hints are ranked by edit distance, ties by name, whatever order the
+    /// known names come in (a `HashMap`'s keys, say).
+    #[test]
+    fn closest_names_are_ranked_and_independent_of_order() {
+        let known = [
+            "hall-w",
+            "hall-n",
+            "hall-e",
+            "hal",
+            "start",
+            "hallway-x",
+            "hall-x",
+        ];
+        // Exact first (0), then the distance-1 names by name, cut at three.
+        assert_eq!(
+            closest_names("hall-x", known),
+            ["hall-x", "hall-e", "hall-n"]
+        );
+        assert_eq!(
+            closest_names("hall-q", known),
+            ["hall-e", "hall-n", "hall-w"]
+        );
+        // Containment counts even beyond the edit distance, ranked by it.
+        assert_eq!(closest_names("hallway", known), ["hallway-x", "hal"]);
+        assert_eq!(
+            closest_names("door", ["door-east", "dor", "door-e"]),
+            ["dor", "door-e", "door-east"]
+        );
+        assert!(closest_names("zzzzzz", known).is_empty());
+        // Every rotation and the reverse of the input: the same hint.
+        for r in 0..known.len() {
+            let mut k = known.to_vec();
+            k.rotate_left(r);
+            assert_eq!(
+                closest_names("hall-q", k.iter().copied()),
+                ["hall-e", "hall-n", "hall-w"]
+            );
+            k.reverse();
+            assert_eq!(
+                closest_names("hall-q", k.iter().copied()),
+                ["hall-e", "hall-n", "hall-w"]
+            );
+        }
+        // A name repeated in the input is hinted once.
+        assert_eq!(closest_names("hall-q", ["hall-n", "hall-n"]), ["hall-n"]);
+        let long = "h".repeat(HINTED_NAME_LEN + 1);
+        assert!(closest_names(&long, [long.as_str()]).is_empty());
     }
 }

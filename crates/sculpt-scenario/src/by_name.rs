@@ -1,0 +1,433 @@
+//! The one vocabulary by via-point name: routes and how they end,
+//! recommendations, expectations and what a check observed, and a
+//! recommendation neutralised by the bound. The scenario JSON
+//! ([`crate::json`]), the experiment (`sculpt-experiment`), the session
+//! (`sculpt-session`) and the advisor's HTTP API all use these types, and
+//! their English is rendered here only, by [`std::fmt::Display`]: a front
+//! end reads the typed fields and never parses a sentence.
+//!
+//! Each serialises as JSON with a `kind` tag in `snake_case` where it has
+//! variants (`{"kind": "loop", "at": "start"}`); via-points are named, never
+//! numbered.
+
+use std::fmt;
+
+use schemars::JsonSchema;
+use sculpt_advice::{Advice, StateId};
+use sculpt_learn::PathEnd;
+use sculpt_topo::World;
+use serde::Serialize;
+
+fn name(world: &World, s: StateId) -> String {
+    world.via_points()[s.get()].name.clone()
+}
+
+/// How a greedy route ends.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RouteEnd {
+    /// At a goal.
+    Goal,
+    /// It comes back to the via-point `at`: a loop.
+    Loop {
+        /// The via-point it returns to.
+        at: String,
+    },
+    /// At a via-point without actions that is not a goal.
+    DeadEnd,
+}
+
+impl RouteEnd {
+    /// The end of a greedy path of `world`'s learner.
+    pub fn of(world: &World, end: PathEnd) -> RouteEnd {
+        match end {
+            PathEnd::Goal => RouteEnd::Goal,
+            PathEnd::Loop(s) => RouteEnd::Loop { at: name(world, s) },
+            PathEnd::DeadEnd => RouteEnd::DeadEnd,
+        }
+    }
+}
+
+impl fmt::Display for RouteEnd {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RouteEnd::Goal => f.write_str("reaches the target"),
+            RouteEnd::Loop { at } => write!(f, "loops back to {at}"),
+            RouteEnd::DeadEnd => f.write_str("stops at a dead end"),
+        }
+    }
+}
+
+/// A greedy route by names: the via-points visited, the start first (a
+/// loop's repeated via-point is not repeated), and how it ends.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+pub struct Route {
+    /// The via-points visited, the start first.
+    pub states: Vec<String>,
+    /// How it ends.
+    pub end: RouteEnd,
+}
+
+impl Route {
+    /// The route of a greedy path (`states`, `end`) on `world`.
+    pub fn of(world: &World, states: &[StateId], end: PathEnd) -> Route {
+        Route {
+            states: states.iter().map(|&s| name(world, s)).collect(),
+            end: RouteEnd::of(world, end),
+        }
+    }
+
+    /// Whether it ends at a goal.
+    pub fn reaches_goal(&self) -> bool {
+        self.end == RouteEnd::Goal
+    }
+
+    /// The via-points as `a → b → c`.
+    pub fn text(&self) -> String {
+        arrows(&self.states)
+    }
+}
+
+/// `a → b → c (how it ends)`.
+impl fmt::Display for Route {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} ({})", self.text(), self.end)
+    }
+}
+
+/// Names joined by arrows: `a → b → c`.
+pub fn arrows<S: AsRef<str>>(names: &[S]) -> String {
+    names
+        .iter()
+        .map(AsRef::as_ref)
+        .collect::<Vec<_>>()
+        .join(" → ")
+}
+
+/// A recommendation by via-point names: the paper's two kinds of advice.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Recommendation {
+    /// Recommend the action `a^action` at `state`: the pair
+    /// `(state, a^action)`.
+    Pair {
+        /// The state.
+        state: String,
+        /// The action's target via-point.
+        action: String,
+    },
+    /// Recommend the via-point `state`: each pair of the path to it from
+    /// `from` (null: the task's start).
+    State {
+        /// The recommended via-point.
+        state: String,
+        /// Where the recommended path starts; null for the task's start.
+        from: Option<String>,
+    },
+}
+
+impl Recommendation {
+    /// A piece of advice of `world`'s learner, by names.
+    pub fn of(world: &World, advice: &Advice) -> Recommendation {
+        match *advice {
+            Advice::Pair { state, target } => Recommendation::Pair {
+                state: name(world, state),
+                action: name(world, target),
+            },
+            Advice::State { state, from } => Recommendation::State {
+                state: name(world, state),
+                from: from.map(|f| name(world, f)),
+            },
+        }
+    }
+}
+
+/// `pair (s, a^t)`, `state s`, `state s from f`.
+impl fmt::Display for Recommendation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Recommendation::Pair { state, action } => write!(f, "pair ({state}, a^{action})"),
+            Recommendation::State { state, from: None } => write!(f, "state {state}"),
+            Recommendation::State {
+                state,
+                from: Some(from),
+            } => write!(f, "state {state} from {from}"),
+        }
+    }
+}
+
+/// An expectation's check, by names (a scenario's [`crate::Check`]).
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NamedCheck {
+    /// The greedy path from the start is exactly `states`.
+    GreedyPath {
+        /// The path expected.
+        states: Vec<String>,
+    },
+    /// The greedy path from the start passes through `state`.
+    PassesThrough {
+        /// The via-point.
+        state: String,
+    },
+    /// The greedy path from the start does not visit `state`.
+    Avoids {
+        /// The via-point.
+        state: String,
+    },
+    /// From every state with `V > 0` the greedy path repeats no state.
+    LoopFree,
+    /// The greedy path from the start runs into a loop.
+    Loops,
+    /// The greedy path from the start reaches a goal.
+    ReachesTarget,
+    /// Every user reward lies within its bounds.
+    WithinBounds,
+    /// The phase's run met the tolerance.
+    Converged,
+    /// The advice's speed-up with P known is at least `ratio`.
+    SpeedupAtLeast {
+        /// The least ratio of sweeps (without advice / with it).
+        ratio: f64,
+    },
+}
+
+impl fmt::Display for NamedCheck {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NamedCheck::GreedyPath { states } => write!(f, "greedy path {}", arrows(states)),
+            NamedCheck::PassesThrough { state } => write!(f, "passes through {state}"),
+            NamedCheck::Avoids { state } => write!(f, "avoids {state}"),
+            NamedCheck::LoopFree => f.write_str("loop-free from every state with V > 0"),
+            NamedCheck::Loops => f.write_str("the greedy path loops"),
+            NamedCheck::ReachesTarget => f.write_str("reaches the target"),
+            NamedCheck::WithinBounds => f.write_str("user rewards within the bounds"),
+            NamedCheck::Converged => f.write_str("converged"),
+            NamedCheck::SpeedupAtLeast { ratio } => write!(f, "speed-up at least {ratio}"),
+        }
+    }
+}
+
+/// A pair whose user reward lies outside its bounds.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct OutsideBounds {
+    /// The state.
+    pub state: String,
+    /// The action's target.
+    pub action: String,
+    /// The smoothed user reward `r_v`.
+    pub user_reward: f64,
+    /// The lower bound.
+    pub lower_bound: f64,
+    /// The upper bound.
+    pub upper_bound: f64,
+}
+
+/// What a check saw, typed by what the check measures.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Observed {
+    /// The greedy route from the start (`GreedyPath`, `PassesThrough`,
+    /// `Avoids`, `Loops`, `ReachesTarget`).
+    Route {
+        /// The route.
+        route: Route,
+    },
+    /// Sweeps run so far (`Converged`).
+    Sweeps {
+        /// The count.
+        sweeps: usize,
+    },
+    /// The pairs outside their bounds, none when the check held
+    /// (`WithinBounds`).
+    Bounds {
+        /// The pairs outside.
+        outside: Vec<OutsideBounds>,
+    },
+    /// The via-points with `V > 0` whose greedy path loops, none when the
+    /// check held (`LoopFree`).
+    Loops {
+        /// The via-points.
+        from: Vec<String>,
+    },
+    /// Sweeps to the criterion without and with the advice (`SpeedupAtLeast`).
+    Speedup {
+        /// Without advice.
+        without: usize,
+        /// With the timeline's advice up front.
+        with: usize,
+        /// `without / max(with, 1)`.
+        ratio: f64,
+    },
+}
+
+impl fmt::Display for Observed {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Observed::Route { route } => write!(f, "{route}"),
+            Observed::Sweeps { sweeps } => write!(f, "{sweeps} sweeps"),
+            Observed::Bounds { outside } if outside.is_empty() => {
+                f.write_str("every user reward within its bounds")
+            }
+            Observed::Bounds { outside } => {
+                for (i, o) in outside.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str("; ")?;
+                    }
+                    write!(
+                        f,
+                        "({}, a^{}): r_v {:.4} outside ({:.4}, {:.4})",
+                        o.state, o.action, o.user_reward, o.lower_bound, o.upper_bound
+                    )?;
+                }
+                Ok(())
+            }
+            Observed::Loops { from } if from.is_empty() => f.write_str("no loop"),
+            Observed::Loops { from } => write!(f, "loops from {}", from.join(", ")),
+            Observed::Speedup {
+                without,
+                with,
+                ratio,
+            } => write!(
+                f,
+                "{without} sweeps without advice, {with} with: ×{ratio:.2}"
+            ),
+        }
+    }
+}
+
+/// A recommended pair `(state, a^action)` (positive bias) that is not its
+/// state's greedy action under a bounded reward model: the bound holds its
+/// user reward below what it would take to win. The cause is typed: the
+/// loop following it would have closed when it was given (the paper's
+/// Figure 3), and the greedy action that stays.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct Neutralised {
+    /// The state of the recommended pair.
+    pub state: String,
+    /// The target of its action.
+    pub action: String,
+    /// The greedy action's target at `state` instead (null: none).
+    pub greedy: Option<String>,
+    /// The loop following the recommendation would have closed when it was
+    /// given (the greedy route from `action` then came back to `state`),
+    /// `state` first and last; null when it would have closed none.
+    pub closes_loop: Option<Vec<String>>,
+    /// Its smoothed user reward `r_v`.
+    pub user_reward: f64,
+    /// The upper bound `U` that holds it.
+    pub upper_bound: f64,
+}
+
+/// The one sentence: `neutralised by the bound: …; the bound holds r_v(s,
+/// a^t) = … below U = …`.
+impl fmt::Display for Neutralised {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("neutralised by the bound")?;
+        match (&self.closes_loop, &self.greedy) {
+            (Some(cycle), _) => write!(
+                f,
+                ": when it was given, following it would have closed the loop {}",
+                arrows(cycle)
+            )?,
+            (None, Some(g)) => write!(f, ": a^{g} stays greedy at {}", self.state)?,
+            (None, None) => {}
+        }
+        write!(
+            f,
+            "; the bound holds r_v({}, a^{}) = {:.4} below U = {:.4}",
+            self.state, self.action, self.user_reward, self.upper_bound
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn route(states: &[&str], end: RouteEnd) -> Route {
+        Route {
+            states: states.iter().map(|s| s.to_string()).collect(),
+            end,
+        }
+    }
+
+    #[test]
+    fn the_english_is_rendered_here() {
+        let looped = route(&["start", "hall-w"], RouteEnd::Loop { at: "start".into() });
+        assert_eq!(looped.to_string(), "start → hall-w (loops back to start)");
+        assert_eq!(
+            route(&["a"], RouteEnd::Goal).to_string(),
+            "a (reaches the target)"
+        );
+        assert_eq!(RouteEnd::DeadEnd.to_string(), "stops at a dead end");
+        assert!(!looped.reaches_goal());
+        let pair = Recommendation::Pair {
+            state: "start".into(),
+            action: "west-office".into(),
+        };
+        assert_eq!(pair.to_string(), "pair (start, a^west-office)");
+        let from = Recommendation::State {
+            state: "hall-n".into(),
+            from: Some("start".into()),
+        };
+        assert_eq!(from.to_string(), "state hall-n from start");
+        let held = Neutralised {
+            state: "hall-w".into(),
+            action: "start".into(),
+            greedy: Some("hall-n".into()),
+            closes_loop: Some(vec!["hall-w".into(), "start".into(), "hall-w".into()]),
+            user_reward: 0.012345,
+            upper_bound: 0.02,
+        };
+        assert_eq!(
+            held.to_string(),
+            "neutralised by the bound: when it was given, following it would have closed the loop hall-w → start → hall-w; the bound holds r_v(hall-w, a^start) = 0.0123 below U = 0.0200"
+        );
+        let stays = Neutralised {
+            closes_loop: None,
+            ..held.clone()
+        };
+        assert!(
+            stays
+                .to_string()
+                .starts_with("neutralised by the bound: a^hall-n stays greedy at hall-w; ")
+        );
+        let bare = Neutralised {
+            closes_loop: None,
+            greedy: None,
+            ..held
+        };
+        assert!(
+            bare.to_string()
+                .starts_with("neutralised by the bound; the bound holds")
+        );
+    }
+
+    #[test]
+    fn json_is_tagged_by_kind() {
+        let end = RouteEnd::Loop { at: "s".into() };
+        assert_eq!(
+            serde_json::to_value(&end).unwrap(),
+            serde_json::json!({"kind": "loop", "at": "s"})
+        );
+        let pair = Recommendation::Pair {
+            state: "a".into(),
+            action: "b".into(),
+        };
+        assert_eq!(
+            serde_json::to_value(&pair).unwrap(),
+            serde_json::json!({"kind": "pair", "state": "a", "action": "b"})
+        );
+        let seen = Observed::Speedup {
+            without: 6,
+            with: 3,
+            ratio: 2.0,
+        };
+        assert_eq!(seen.to_string(), "6 sweeps without advice, 3 with: ×2.00");
+        assert_eq!(
+            serde_json::to_value(&seen).unwrap(),
+            serde_json::json!({"kind": "speedup", "without": 6, "with": 3, "ratio": 2.0})
+        );
+    }
+}
