@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use axum::http::StatusCode;
 use sculpt_scenario::Scenario;
-use sculpt_session::{Draft, Opening, Recommendation, Session, SessionLimits, Snapshot};
+use sculpt_session::{Draft, Opening, Recommendation, Session, SessionLimits, Snapshot, WorldView};
 use sculpt_topo::WorkLimits;
 use tokio::sync::{OwnedSemaphorePermit, broadcast, oneshot};
 
@@ -89,6 +89,16 @@ pub(crate) enum Output {
         /// The RON text.
         text: String,
     },
+}
+
+impl Output {
+    /// A snapshot's JSON (the RON text of a scenario answer).
+    fn into_json(self) -> String {
+        match self {
+            Output::Snapshot(json) => json,
+            Output::Ron { text, .. } => text,
+        }
+    }
 }
 
 /// The oneshot a command is answered on.
@@ -193,6 +203,7 @@ pub(crate) fn spawn(
         closed,
         limits: SessionLimits::default(),
         world_limits,
+        world_cache: std::cell::RefCell::new(None),
     };
     std::thread::Builder::new()
         .name(format!("sculpt-session-{id}"))
@@ -226,6 +237,8 @@ struct Actor {
     limits: SessionLimits,
     /// The ceiling on an uploaded world's work.
     world_limits: WorkLimits,
+    /// The world's JSON and the world revision it is of.
+    world_cache: std::cell::RefCell<Option<(u64, Arc<str>)>>,
 }
 
 /// Serialises a snapshot (a failure is the server's bug), into a buffer
@@ -341,11 +354,18 @@ impl Actor {
             }
         };
         self.revision.store(session.revision(), Ordering::Relaxed);
-        let first = json(&session.snapshot(true)).map(|snapshot| Opened {
-            handle,
-            name: scenario.name.clone(),
-            snapshot,
-        });
+        let first = self
+            .answer(
+                session.snapshot(false),
+                (session.world_view(), session.world_revision()),
+                true,
+                false,
+            )
+            .map(|output| Opened {
+                handle,
+                name: scenario.name.clone(),
+                snapshot: output.into_json(),
+            });
         let failed = first.is_err();
         if ready.send(first).is_err() || failed {
             return;
@@ -357,31 +377,44 @@ impl Actor {
     fn session_loop(&self, session: &mut Session<'_>) {
         while let Some(Command { op, world, reply }) = self.next() {
             let before = session.revision();
-            let outcome = catch_unwind(AssertUnwindSafe(|| self.apply(session, op, world)));
-            let (result, failed) = match outcome {
-                Ok(result) => (result, false),
-                Err(payload) => (
-                    Err(ApiError::internal(format!(
-                        "the session failed: {}",
-                        panic_message(&*payload)
-                    ))),
-                    true,
-                ),
-            };
-            if failed {
+            let outcome = catch_unwind(AssertUnwindSafe(|| self.apply(session, op)));
+            let Ok(result) = outcome else {
                 // Its state may be half-changed: the session ends here.
-                drop(reply.send(result));
+                let payload = outcome.err().expect("a panic");
+                drop(reply.send(Err(ApiError::internal(format!(
+                    "the session failed: {}",
+                    panic_message(&*payload)
+                )))));
                 return;
-            }
-            if session.revision() != before {
-                self.publish_snapshot(|| session.snapshot(false), session.revision());
-            }
+            };
+            let changed = session.revision() != before;
+            let result = match result {
+                Ok(None) => self.answer(
+                    session.snapshot(false),
+                    (session.world_view(), session.world_revision()),
+                    world,
+                    changed,
+                ),
+                Ok(Some(output)) => Ok(output),
+                Err(e) => {
+                    if changed {
+                        drop(self.answer(
+                            session.snapshot(false),
+                            (session.world_view(), session.world_revision()),
+                            false,
+                            true,
+                        ));
+                    }
+                    Err(e)
+                }
+            };
             drop(reply.send(result));
         }
     }
 
-    /// One command to a learning session.
-    fn apply(&self, session: &mut Session<'_>, op: Op, world: bool) -> Result<Output, ApiError> {
+    /// One command to a learning session: `None` when its answer is the
+    /// snapshot after it.
+    fn apply(&self, session: &mut Session<'_>, op: Op) -> Result<Option<Output>, ApiError> {
         match op {
             Op::Snapshot => {}
             Op::Advise(advice) => session.advise(&advice)?,
@@ -396,37 +429,82 @@ impl Actor {
             Op::AddViaPoint { .. } => return Err(ApiError::not_a_draft("adding a via-point")),
             Op::SetTask { .. } => return Err(ApiError::not_a_draft("choosing the task")),
             Op::Scenario => {
-                return Ok(Output::Ron {
+                return Ok(Some(Output::Ron {
                     name: session.scenario().name.clone(),
                     text: session.to_ron()?,
-                });
+                }));
             }
         }
-        json(&session.snapshot(world)).map(Output::Snapshot)
+        Ok(None)
     }
 
-    /// Publishes a snapshot without the world, if anyone listens.
-    fn publish_snapshot(&self, snapshot: impl FnOnce() -> Snapshot, revision: u64) {
+    /// The state after a command, serialised once: the snapshot without
+    /// its world is the event stream's data (published when the state
+    /// `changed`) and the reply; a reply that asks for the `world` gets the
+    /// world's JSON appended (serialised once per world revision, and
+    /// last in a snapshot's fields, so appending it is exact).
+    fn answer(
+        &self,
+        snapshot: Snapshot,
+        (world, world_revision): (&WorldView, u64),
+        with_world: bool,
+        changed: bool,
+    ) -> Result<Output, ApiError> {
+        debug_assert!(snapshot.world.is_none());
+        let revision = snapshot.revision;
+        let body: Arc<str> = json(&snapshot)?.into();
+        if changed {
+            self.publish(Arc::clone(&body), revision);
+        }
+        if !with_world {
+            return Ok(Output::Snapshot(body.to_string()));
+        }
+        let world = self.world_json(world, world_revision)?;
+        Ok(Output::Snapshot(append_world(&body, &world)))
+    }
+
+    /// The world's JSON, from the cache while its revision holds.
+    fn world_json(&self, world: &WorldView, revision: u64) -> Result<Arc<str>, ApiError> {
+        let mut cache = self.world_cache.borrow_mut();
+        if let Some((r, json)) = &*cache
+            && *r == revision
+        {
+            return Ok(Arc::clone(json));
+        }
+        let json: Arc<str> = serde_json::to_string(world)
+            .map_err(|e| ApiError::internal(format!("cannot write the world as JSON: {e}")))?
+            .into();
+        *cache = Some((revision, Arc::clone(&json)));
+        Ok(json)
+    }
+
+    /// Publishes a snapshot's JSON (without the world), if anyone listens.
+    fn publish(&self, data: Arc<str>, revision: u64) {
         self.revision.store(revision, Ordering::Relaxed);
         if self.events.receiver_count() == 0 {
             return;
         }
-        if let Ok(data) = json(&snapshot()) {
-            drop(self.events.send(Event {
-                name: "snapshot",
-                data: data.into(),
-            }));
-        }
+        drop(self.events.send(Event {
+            name: "snapshot",
+            data,
+        }));
     }
 
     /// Serves a draft until its task is chosen, then the learning session.
     fn serve_draft(&self, mut draft: Draft, name: String, handle: Handle, ready: ReadyTx) {
         self.revision.store(draft.revision(), Ordering::Relaxed);
-        let first = json(&draft.snapshot()).map(|snapshot| Opened {
-            handle,
-            name: name.clone(),
-            snapshot,
-        });
+        let first = self
+            .answer(
+                draft.snapshot(false),
+                (draft.world_view(), draft.revision()),
+                true,
+                false,
+            )
+            .map(|output| Opened {
+                handle,
+                name: name.clone(),
+                snapshot: output.into_json(),
+            });
         let failed = first.is_err();
         if ready.send(first).is_err() || failed {
             return;
@@ -446,14 +524,20 @@ impl Actor {
                 continue;
             }
             let before = draft.revision();
-            let outcome = catch_unwind(AssertUnwindSafe(|| draft_apply(&mut draft, op, world)));
+            let outcome = catch_unwind(AssertUnwindSafe(|| draft_apply(&mut draft, op)));
             let Ok(result) = outcome else {
                 drop(reply.send(Err(ApiError::internal("the draft failed"))));
                 return;
             };
-            if draft.revision() != before {
-                self.publish_snapshot(|| without_world(draft.snapshot()), draft.revision());
-            }
+            let changed = draft.revision() != before;
+            let result = result.and_then(|()| {
+                self.answer(
+                    draft.snapshot(false),
+                    (draft.world_view(), draft.revision()),
+                    world,
+                    changed,
+                )
+            });
             drop(reply.send(result));
         }
     }
@@ -483,42 +567,45 @@ impl Actor {
     ) -> Result<(Session<'s>, Output), ApiError> {
         let mut session = Session::open(scenario, Opening::KeepTimeline, &self.limits)?;
         session.set_revision(draft.revision() + 1);
-        self.publish_snapshot(|| session.snapshot(false), session.revision());
-        let output = json(&session.snapshot(world)).map(Output::Snapshot)?;
+        // The world's revision moves on with the session's, so the cached
+        // draft world is not taken for the promoted one.
+        let output = self.answer(
+            session.snapshot(false),
+            (session.world_view(), session.world_revision()),
+            world,
+            true,
+        )?;
         Ok((session, output))
     }
 }
 
-/// A snapshot with its world left out.
-fn without_world(mut snapshot: Snapshot) -> Snapshot {
-    snapshot.world = None;
-    snapshot
+/// `snapshot` (a JSON object serialised without its world, which is its
+/// last field) with `"world": WORLD` appended.
+fn append_world(snapshot: &str, world: &str) -> String {
+    let open = snapshot
+        .strip_suffix('}')
+        .expect("a snapshot serialises as a JSON object");
+    let mut out = String::with_capacity(snapshot.len() + world.len() + 10);
+    out.push_str(open);
+    out.push_str(",\"world\":");
+    out.push_str(world);
+    out.push('}');
+    out
 }
 
 /// One command to a draft (its task is handled by [`Actor::serve_draft`]).
-fn draft_apply(draft: &mut Draft, op: Op, world: bool) -> Result<Output, ApiError> {
+fn draft_apply(draft: &mut Draft, op: Op) -> Result<(), ApiError> {
     let no_task = || ApiError::from(sculpt_session::SessionError::NoTask);
     match op {
-        Op::Snapshot => {}
-        Op::AddViaPoint { name, cell } => draft.add_via_point(&name, cell)?,
-        Op::Advise(_) | Op::Undo | Op::Redo | Op::Explore(_) | Op::Scenario => {
-            return Err(no_task());
-        }
-        Op::SetTask { .. } => {
-            return Err(ApiError::new(
-                StatusCode::INTERNAL_SERVER_ERROR,
-                "internal",
-                "a task reached the draft's edits",
-            ));
-        }
+        Op::Snapshot => Ok(()),
+        Op::AddViaPoint { name, cell } => Ok(draft.add_via_point(&name, cell)?),
+        Op::Advise(_) | Op::Undo | Op::Redo | Op::Explore(_) | Op::Scenario => Err(no_task()),
+        Op::SetTask { .. } => Err(ApiError::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "internal",
+            "a task reached the draft's edits",
+        )),
     }
-    let snapshot = draft.snapshot();
-    json(&if world {
-        snapshot
-    } else {
-        without_world(snapshot)
-    })
-    .map(Output::Snapshot)
 }
 
 /// Exploration progress, sent at most every 50 ms (and at the end).
@@ -590,6 +677,7 @@ mod tests {
             closed: closed.clone(),
             limits: SessionLimits::default(),
             world_limits: WorkLimits::DEFAULT,
+            world_cache: std::cell::RefCell::new(None),
         };
         let mut replies = Vec::new();
         for _ in 0..3 {
@@ -633,5 +721,23 @@ mod tests {
             seen.last().map(String::as_str),
             Some(r#"{"done":1000,"of":1000,"route":null,"what":"explore"}"#)
         );
+    }
+
+    /// The reply with the world is byte for byte the snapshot serialised
+    /// with it: the world is the last field, so appending it is exact.
+    #[test]
+    fn appending_the_world_is_serialising_it() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.ron");
+        let scenario = Scenario::load(path).unwrap();
+        let session = Session::open(&scenario, Opening::Fresh, &SessionLimits::default()).unwrap();
+        let whole = serde_json::to_string(&session.snapshot(true)).unwrap();
+        let without = serde_json::to_string(&session.snapshot(false)).unwrap();
+        let world = serde_json::to_string(session.world_view()).unwrap();
+        assert_eq!(append_world(&without, &world), whole);
+        let draft = Draft::from_map_text("lab", &".".repeat(60)).unwrap();
+        let whole = serde_json::to_string(&draft.snapshot(true)).unwrap();
+        let without = serde_json::to_string(&draft.snapshot(false)).unwrap();
+        let world = serde_json::to_string(draft.world_view()).unwrap();
+        assert_eq!(append_world(&without, &world), whole);
     }
 }

@@ -160,9 +160,13 @@ fn events_deliver_a_snapshot_after_advice() {
     let client = Client::new(&server);
     let (id, first) = client.open_bundled("paper");
     let mut events = client.events(&id);
-    let answer = client.advise(&id, "start", "west-office").json();
+    let answered = client.advise(&id, "start", "west-office");
+    let answer = answered.json();
     let (name, data) = events.next().expect("an event");
     assert_eq!(name, "snapshot");
+    // One snapshot, serialised once: the event's data is the answer's body
+    // (both without the world), byte for byte.
+    assert_eq!(data.as_bytes(), &answered.body[..]);
     let event: Value = serde_json::from_str(&data).expect("JSON data");
     assert_eq!(event["revision"], answer["revision"]);
     assert!(event["revision"].as_u64() > first["revision"].as_u64());

@@ -160,8 +160,9 @@ impl Draft {
         self.revision
     }
 
-    /// The draft as a snapshot: the world, no task, nothing learnt.
-    pub fn snapshot(&self) -> Snapshot {
+    /// The draft as a snapshot: the world (if `with_world`), no task,
+    /// nothing learnt.
+    pub fn snapshot(&self, with_world: bool) -> Snapshot {
         Snapshot {
             revision: self.revision,
             scenario: ScenarioView {
@@ -170,7 +171,7 @@ impl Draft {
                     "a map being laid out: place via-points, then choose a start and a target"
                         .into(),
             },
-            world: Some(self.view.clone()),
+            world: with_world.then(|| self.view.clone()),
             world_revision: self.revision,
             task: None,
             learning: None,
@@ -180,6 +181,12 @@ impl Draft {
                 can_undo: false,
             },
         }
+    }
+
+    /// The world as the snapshots draw it; it changes with every edit
+    /// (its revision is the draft's).
+    pub fn world_view(&self) -> &WorldView {
+        &self.view
     }
 
     /// A self-contained scenario of this world with the task of reaching

@@ -203,6 +203,12 @@ impl<'s> Session<'s> {
         self.revision
     }
 
+    /// The revision at which the world last changed (a snapshot's
+    /// `world_revision`).
+    pub fn world_revision(&self) -> u64 {
+        self.world_revision
+    }
+
     /// Sets the revision (a server continuing a draft's numbering).
     pub fn set_revision(&mut self, revision: u64) {
         self.revision = revision;

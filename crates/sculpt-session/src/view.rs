@@ -18,12 +18,6 @@ pub struct Snapshot {
     pub revision: u64,
     /// The scenario's name and description.
     pub scenario: ScenarioView,
-    /// The world: maps, obstacles, via-points, features, pairs with their
-    /// cell paths. It changes only when the world is edited; requests may
-    /// leave it out (`?world=false`), and `world_revision` says when to
-    /// fetch it again.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub world: Option<WorldView>,
     /// The revision at which the world last changed.
     pub world_revision: u64,
     /// The task, once there is one (a session opened on a map has none until
@@ -34,6 +28,14 @@ pub struct Snapshot {
     /// The timeline of advice and exploration, with what can be undone and
     /// redone.
     pub timeline: TimelineView,
+    /// The world: maps, obstacles, via-points, features, pairs with their
+    /// cell paths. It changes only when the world is edited; requests may
+    /// leave it out (`?world=false`), and `world_revision` says when to
+    /// fetch it again. Serialised last, so that a server can append the
+    /// world's JSON (serialised once per world revision) to a snapshot
+    /// serialised without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub world: Option<WorldView>,
 }
 
 /// The scenario a session was opened on.

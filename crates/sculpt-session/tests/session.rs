@@ -286,9 +286,9 @@ fn after_without_previous(after: &LearningView, s: &Session<'_>) -> LearningView
 fn a_draft_becomes_a_session() {
     let text = vec![".".repeat(100); 50].join("\n");
     let mut d = Draft::from_map_text("lab", &text).unwrap();
-    let linkage = d.snapshot().world.unwrap().via_points.len();
+    let linkage = d.snapshot(true).world.unwrap().via_points.len();
     assert!(linkage >= 1);
-    assert!(d.snapshot().task.is_none());
+    assert!(d.snapshot(true).task.is_none());
     d.add_via_point("west", [25, 10]).unwrap();
     d.add_via_point("east", [25, 90]).unwrap();
     assert_eq!(d.revision(), 2);
@@ -496,7 +496,7 @@ fn a_ros_map_opens_as_a_draft_named_after_its_folder() {
         "/../../scenarios/maps/turtlebot3_world/map.yaml"
     );
     let mut d = Draft::from_map_file(std::path::Path::new(path)).unwrap();
-    let snap = d.snapshot();
+    let snap = d.snapshot(true);
     assert_eq!(snap.scenario.name, "turtlebot3_world");
     let world = snap.world.unwrap();
     // Split into 50×50 maps, linkage via-points on the shared borders.
