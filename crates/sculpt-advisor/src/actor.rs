@@ -378,14 +378,16 @@ impl Actor {
         while let Some(Command { op, world, reply }) = self.next() {
             let before = session.revision();
             let outcome = catch_unwind(AssertUnwindSafe(|| self.apply(session, op)));
-            let Ok(result) = outcome else {
-                // Its state may be half-changed: the session ends here.
-                let payload = outcome.err().expect("a panic");
-                drop(reply.send(Err(ApiError::internal(format!(
-                    "the session failed: {}",
-                    panic_message(&*payload)
-                )))));
-                return;
+            let result = match outcome {
+                Ok(result) => result,
+                Err(payload) => {
+                    // Its state may be half-changed: the session ends here.
+                    drop(reply.send(Err(ApiError::internal(format!(
+                        "the session failed: {}",
+                        panic_message(&*payload)
+                    )))));
+                    return;
+                }
             };
             let changed = session.revision() != before;
             let result = match result {
@@ -602,7 +604,7 @@ fn draft_apply(draft: &mut Draft, op: Op) -> Result<(), ApiError> {
         Op::Advise(_) | Op::Undo | Op::Redo | Op::Explore(_) | Op::Scenario => Err(no_task()),
         Op::SetTask { .. } => Err(ApiError::new(
             StatusCode::INTERNAL_SERVER_ERROR,
-            "internal",
+            crate::error::ServerCode::Internal,
             "a task reached the draft's edits",
         )),
     }
@@ -659,10 +661,13 @@ mod tests {
         };
         assert!(handle.send("s", command()).is_ok());
         let busy = handle.send("s", command()).unwrap_err();
-        assert_eq!((busy.status.as_u16(), busy.code), (503, "busy"));
+        assert_eq!((busy.status.as_u16(), busy.code.as_str()), (503, "busy"));
         drop(rx);
         let gone = handle.send("s", command()).unwrap_err();
-        assert_eq!((gone.status.as_u16(), gone.code), (404, "unknown_session"));
+        assert_eq!(
+            (gone.status.as_u16(), gone.code.as_str()),
+            (404, "unknown_session")
+        );
     }
 
     #[test]
@@ -699,7 +704,7 @@ mod tests {
         for mut answer in replies.into_iter().skip(1) {
             let refused = answer.try_recv().unwrap().unwrap_err();
             assert_eq!(
-                (refused.status.as_u16(), refused.code),
+                (refused.status.as_u16(), refused.code.as_str()),
                 (404, "unknown_session")
             );
         }

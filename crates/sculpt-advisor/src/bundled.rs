@@ -27,7 +27,7 @@ pub(crate) fn path(root: &Path, name: &str) -> Result<PathBuf, ApiError> {
         Some(known) => Ok(root.join("scenarios").join(format!("{known}.ron"))),
         None => Err(ApiError::new(
             StatusCode::UNPROCESSABLE_ENTITY,
-            "unknown_scenario",
+            crate::error::ServerCode::UnknownScenario,
             format!(
                 "there is no bundled scenario {:?}",
                 name.chars().take(60).collect::<String>()

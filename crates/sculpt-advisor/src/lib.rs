@@ -48,6 +48,8 @@ mod server;
 
 pub use crate::bundled::BUNDLED;
 pub use crate::config::{Initial, ServerConfig, default_root, derive_allowed_hosts, is_loopback};
-pub use crate::error::{AdvisorError, ApiError, ErrorBody, ErrorDetail, session_status};
+pub use crate::error::{
+    AdvisorError, ApiError, ErrorBody, ErrorCode, ErrorDetail, ServerCode, session_status,
+};
 pub use crate::schema::json_schema;
 pub use crate::server::Server;

@@ -107,7 +107,7 @@ async fn guard(State(shared): Shared_, request: Request, next: Next) -> Response
 fn forbidden_host(host: &str) -> ApiError {
     ApiError::new(
         StatusCode::FORBIDDEN,
-        "forbidden_host",
+        crate::error::ServerCode::ForbiddenHost,
         format!(
             "host {:?} is not one this advisor answers to",
             host.chars().take(80).collect::<String>()
@@ -141,7 +141,7 @@ fn check_origin(shared: &Shared, headers: &HeaderMap) -> Result<(), ApiError> {
     let forbidden = |what: &str| {
         ApiError::new(
             StatusCode::FORBIDDEN,
-            "forbidden_origin",
+            crate::error::ServerCode::ForbiddenOrigin,
             format!(
                 "requests from {:?} are not accepted: only the advisor's own page may call its API",
                 what.chars().take(80).collect::<String>()
@@ -172,7 +172,7 @@ async fn not_found(uri: Uri) -> ApiError {
                  POST /api/sessions/{id}/advice, …";
     ApiError::new(
         StatusCode::NOT_FOUND,
-        "not_found",
+        crate::error::ServerCode::NotFound,
         format!("there is nothing at {path}"),
     )
     .with_hint(format!("the routes are {known} (docs/advisor.md)"))
@@ -182,7 +182,7 @@ async fn method_not_allowed(method: Method, uri: Uri) -> ApiError {
     let path: String = uri.path().chars().take(120).collect();
     ApiError::new(
         StatusCode::METHOD_NOT_ALLOWED,
-        "method_not_allowed",
+        crate::error::ServerCode::MethodNotAllowed,
         format!("{method} is not allowed on {path}"),
     )
     .with_hint("the API takes GET for reading and POST for changes (docs/advisor.md)")
@@ -201,7 +201,7 @@ async fn body_bytes(shared: &Shared, headers: &HeaderMap, body: Body) -> Result<
     let too_large = || {
         ApiError::new(
             StatusCode::PAYLOAD_TOO_LARGE,
-            "too_large",
+            crate::error::ServerCode::TooLarge,
             format!("the body is larger than {limit} bytes"),
         )
     };

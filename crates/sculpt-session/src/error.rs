@@ -1,8 +1,10 @@
 //! The one error type of sessions.
 
+use schemars::JsonSchema;
 use sculpt_learn::LearnError;
 use sculpt_scenario::ScenarioError;
 use sculpt_topo::TopoError;
+use serde::Serialize;
 
 /// Why a session refused a request. Every variant names the problem by
 /// via-point names and says what would be accepted; [`SessionError::code`]
@@ -113,25 +115,127 @@ fn applicable_text(names: &[String]) -> String {
     }
 }
 
-impl SessionError {
-    /// A stable name of the error's kind, e.g. `unknown_via_point`.
-    pub fn code(&self) -> &'static str {
+/// The kind of a [`SessionError`], by a stable name (`unknown_via_point`,
+/// …): what a client branches on. Serialised as that name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum ErrorCode {
+    /// A via-point name not in the world.
+    UnknownViaPoint,
+    /// A pair whose action is not applicable at its state.
+    NotApplicable,
+    /// A recommended via-point with no path to it.
+    Unreachable,
+    /// A recommended via-point that is the path's own start.
+    EmptyRecommendation,
+    /// Undo at the first step.
+    NothingToUndo,
+    /// Redo with nothing undone.
+    NothingToRedo,
+    /// Exploration with P known.
+    NothingToExplore,
+    /// A count or budget outside its range.
+    OutOfRange,
+    /// The timeline holds as many steps as it may.
+    TimelineFull,
+    /// A learning command before the task is chosen.
+    NoTask,
+    /// A timeline that would not load as a scenario.
+    NotSavable,
+    /// An edit of a draft's world that is refused.
+    InvalidEdit,
+    /// A scenario that does not parse or validate.
+    InvalidScenario,
+    /// The learner refused.
+    LearningFailed,
+    /// The world refused.
+    WorldFailed,
+}
+
+impl ErrorCode {
+    /// Every code.
+    pub const ALL: [ErrorCode; 15] = [
+        ErrorCode::UnknownViaPoint,
+        ErrorCode::NotApplicable,
+        ErrorCode::Unreachable,
+        ErrorCode::EmptyRecommendation,
+        ErrorCode::NothingToUndo,
+        ErrorCode::NothingToRedo,
+        ErrorCode::NothingToExplore,
+        ErrorCode::OutOfRange,
+        ErrorCode::TimelineFull,
+        ErrorCode::NoTask,
+        ErrorCode::NotSavable,
+        ErrorCode::InvalidEdit,
+        ErrorCode::InvalidScenario,
+        ErrorCode::LearningFailed,
+        ErrorCode::WorldFailed,
+    ];
+
+    /// The stable name, e.g. `unknown_via_point`.
+    pub fn as_str(self) -> &'static str {
         match self {
-            SessionError::UnknownViaPoint { .. } => "unknown_via_point",
-            SessionError::NotApplicable { .. } => "not_applicable",
-            SessionError::Unreachable { .. } => "unreachable",
-            SessionError::EmptyRecommendation { .. } => "empty_recommendation",
-            SessionError::NothingToUndo => "nothing_to_undo",
-            SessionError::NothingToRedo => "nothing_to_redo",
-            SessionError::NothingToExplore => "nothing_to_explore",
-            SessionError::OutOfRange { .. } => "out_of_range",
-            SessionError::TimelineFull { .. } => "timeline_full",
-            SessionError::NoTask => "no_task",
-            SessionError::NotSavable { .. } => "not_savable",
-            SessionError::InvalidEdit { .. } => "invalid_edit",
-            SessionError::Scenario(_) => "invalid_scenario",
-            SessionError::Learn(_) => "learning_failed",
-            SessionError::World(_) => "world_failed",
+            ErrorCode::UnknownViaPoint => "unknown_via_point",
+            ErrorCode::NotApplicable => "not_applicable",
+            ErrorCode::Unreachable => "unreachable",
+            ErrorCode::EmptyRecommendation => "empty_recommendation",
+            ErrorCode::NothingToUndo => "nothing_to_undo",
+            ErrorCode::NothingToRedo => "nothing_to_redo",
+            ErrorCode::NothingToExplore => "nothing_to_explore",
+            ErrorCode::OutOfRange => "out_of_range",
+            ErrorCode::TimelineFull => "timeline_full",
+            ErrorCode::NoTask => "no_task",
+            ErrorCode::NotSavable => "not_savable",
+            ErrorCode::InvalidEdit => "invalid_edit",
+            ErrorCode::InvalidScenario => "invalid_scenario",
+            ErrorCode::LearningFailed => "learning_failed",
+            ErrorCode::WorldFailed => "world_failed",
+        }
+    }
+
+    /// Whether the session's state is in the way (nothing to undo or
+    /// redo, a full timeline, no task yet, nothing to explore, a timeline
+    /// that cannot be saved), rather than the request naming something
+    /// that does not work.
+    pub fn is_conflict(self) -> bool {
+        matches!(
+            self,
+            ErrorCode::NothingToUndo
+                | ErrorCode::NothingToRedo
+                | ErrorCode::TimelineFull
+                | ErrorCode::NoTask
+                | ErrorCode::NothingToExplore
+                | ErrorCode::NotSavable
+        )
+    }
+}
+
+impl std::fmt::Display for ErrorCode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl SessionError {
+    /// The error's kind.
+    pub fn code(&self) -> ErrorCode {
+        match self {
+            SessionError::UnknownViaPoint { .. } => ErrorCode::UnknownViaPoint,
+            SessionError::NotApplicable { .. } => ErrorCode::NotApplicable,
+            SessionError::Unreachable { .. } => ErrorCode::Unreachable,
+            SessionError::EmptyRecommendation { .. } => ErrorCode::EmptyRecommendation,
+            SessionError::NothingToUndo => ErrorCode::NothingToUndo,
+            SessionError::NothingToRedo => ErrorCode::NothingToRedo,
+            SessionError::NothingToExplore => ErrorCode::NothingToExplore,
+            SessionError::OutOfRange { .. } => ErrorCode::OutOfRange,
+            SessionError::TimelineFull { .. } => ErrorCode::TimelineFull,
+            SessionError::NoTask => ErrorCode::NoTask,
+            SessionError::NotSavable { .. } => ErrorCode::NotSavable,
+            SessionError::InvalidEdit { .. } => ErrorCode::InvalidEdit,
+            SessionError::Scenario(_) => ErrorCode::InvalidScenario,
+            SessionError::Learn(_) => ErrorCode::LearningFailed,
+            SessionError::World(_) => ErrorCode::WorldFailed,
         }
     }
 

@@ -194,11 +194,11 @@ fn refusals_name_the_via_points() {
     let paper = bundled("paper");
     let mut s = open(&paper);
     let e = s.advise(&pair("start", "hall-x")).unwrap_err();
-    assert_eq!(e.code(), "unknown_via_point");
+    assert_eq!(e.code().as_str(), "unknown_via_point");
     assert!(e.to_string().contains("\"hall-x\""), "{e}");
     assert!(e.hint().unwrap().contains("hall-"), "{:?}", e.hint());
     let e = s.advise(&pair("start", "target")).unwrap_err();
-    assert_eq!(e.code(), "not_applicable");
+    assert_eq!(e.code().as_str(), "not_applicable");
     assert!(
         e.to_string()
             .contains("a^target is not applicable at via-point start"),
@@ -211,11 +211,11 @@ fn refusals_name_the_via_points() {
             from: None,
         })
         .unwrap_err();
-    assert_eq!(e.code(), "empty_recommendation");
-    assert_eq!(s.undo().unwrap_err().code(), "nothing_to_undo");
-    assert_eq!(s.redo().unwrap_err().code(), "nothing_to_redo");
+    assert_eq!(e.code().as_str(), "empty_recommendation");
+    assert_eq!(s.undo().unwrap_err().code().as_str(), "nothing_to_undo");
+    assert_eq!(s.redo().unwrap_err().code().as_str(), "nothing_to_redo");
     assert_eq!(
-        s.explore(5, &mut |_, _| {}).unwrap_err().code(),
+        s.explore(5, &mut |_, _| {}).unwrap_err().code().as_str(),
         "nothing_to_explore"
     );
     // Nothing refused changed anything.
@@ -234,7 +234,7 @@ fn the_timeline_is_bounded() {
     let mut s = Session::open(&paper, Opening::Fresh, &limits).unwrap();
     s.advise(&pair("start", "west-office")).unwrap();
     let e = s.advise(&pair("start", "west-office")).unwrap_err();
-    assert_eq!(e.code(), "timeline_full");
+    assert_eq!(e.code().as_str(), "timeline_full");
     assert!(e.to_string().contains("2 steps"), "{e}");
 }
 
@@ -246,7 +246,7 @@ fn new_advice_clears_redo() {
     s.undo().unwrap();
     s.advise(&pair("hall-w", "start")).unwrap();
     assert!(s.snapshot(false).timeline.redo.is_empty());
-    assert_eq!(s.redo().unwrap_err().code(), "nothing_to_redo");
+    assert_eq!(s.redo().unwrap_err().code().as_str(), "nothing_to_redo");
 }
 
 #[test]
@@ -266,7 +266,7 @@ fn exploration_reports_progress_and_undoes() {
         ActionView::Explore { episodes: 30 }
     );
     let e = s.explore(0, &mut |_, _| {}).unwrap_err();
-    assert_eq!(e.code(), "out_of_range");
+    assert_eq!(e.code().as_str(), "out_of_range");
     s.undo().unwrap();
     assert_eq!(learning(&s).executions, before.executions);
     s.redo().unwrap();
@@ -299,7 +299,7 @@ fn a_draft_becomes_a_session() {
     let e = d.add_via_point("bad name", [20, 20]).unwrap_err();
     assert!(e.to_string().contains("letters"), "{e}");
     let e = d.scenario_ron("west", "nowhere").unwrap_err();
-    assert_eq!(e.code(), "unknown_via_point");
+    assert_eq!(e.code().as_str(), "unknown_via_point");
     let ron = d.scenario_ron("west", "east").unwrap();
     let scenario =
         Scenario::parse_uploaded(&ron, "lab.ron").unwrap_or_else(|e| panic!("{e}\n{ron}"));
@@ -589,7 +589,10 @@ fn a_long_timeline_opens_folded_with_room_to_go_on() {
     s.undo().unwrap();
     s.advise(&pair("start", "west-office")).unwrap();
     assert_eq!(
-        s.advise(&pair("start", "west-office")).unwrap_err().code(),
+        s.advise(&pair("start", "west-office"))
+            .unwrap_err()
+            .code()
+            .as_str(),
         "timeline_full"
     );
 }
@@ -604,7 +607,7 @@ fn a_scenarios_budgets_are_held_to_the_sessions_limits() {
         Converge("b".into()),
     ]);
     let e = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap_err();
-    assert_eq!(e.code(), "out_of_range");
+    assert_eq!(e.code().as_str(), "out_of_range");
     assert!(e.to_string().contains("Sweeps = 1000000"), "{e}");
     // Fresh, the timeline is not run: it opens.
     assert!(Session::open(&scenario, Opening::Fresh, &SessionLimits::default()).is_ok());
@@ -626,7 +629,7 @@ fn a_session_that_would_not_load_is_not_saved() {
     let feature = bundled("feature-target");
     let mut s = open(&feature);
     let e = s.to_ron().unwrap_err();
-    assert_eq!(e.code(), "not_savable");
+    assert_eq!(e.code().as_str(), "not_savable");
     assert!(e.to_string().contains("Explore"), "{e}");
     s.explore(20, &mut |_, _| {}).unwrap();
     let saved = s.to_ron().unwrap();
@@ -639,7 +642,7 @@ fn a_long_unknown_name_gets_no_hint_and_is_shortened() {
     let mut s = open(&paper);
     let long = "hall-".repeat(10_000);
     let e = s.advise(&pair("start", &long)).unwrap_err();
-    assert_eq!(e.code(), "unknown_via_point");
+    assert_eq!(e.code().as_str(), "unknown_via_point");
     assert!(e.hint().is_none());
     assert!(e.to_string().len() < 200, "{}", e.to_string().len());
 }
