@@ -8,8 +8,8 @@ use std::path::Path;
 use sculpt_grid::{Cell, Grid, LoadOptions, Tiling, load_map};
 use sculpt_topo::{PointSpec, WorkLimits, World, WorldConfig, auto_linkage_avoiding};
 
-use crate::SessionError;
 use crate::view::*;
+use crate::{InvalidEdit, SessionError};
 
 /// The size of the maps a draft's grid is split into (the paper's).
 const MAP_SIZE: (usize, usize) = (50, 50);
@@ -37,8 +37,9 @@ impl Draft {
     /// The map not loading, or a world above the default work limits.
     pub fn from_map_file(path: &Path) -> Result<Draft, SessionError> {
         let loaded =
-            load_map(path, &LoadOptions::default()).map_err(|e| SessionError::InvalidEdit {
-                message: format!("{}: the map does not load: {e}", path.display()),
+            load_map(path, &LoadOptions::default()).map_err(|cause| InvalidEdit::MapFile {
+                path: path.to_path_buf(),
+                cause,
             })?;
         // `maps/turtlebot3_world/map.yaml` is called after its folder.
         let stem = path.file_stem().and_then(|s| s.to_str());
@@ -73,19 +74,13 @@ impl Draft {
         text: &str,
         limits: &WorkLimits,
     ) -> Result<Draft, SessionError> {
-        let grid = Grid::parse_text(text).map_err(|e| SessionError::InvalidEdit {
-            message: format!("the map text does not parse: {e}"),
-        })?;
+        let grid = Grid::parse_text(text).map_err(InvalidEdit::MapText)?;
         Draft::from_grid(&sanitise(name), grid, *limits)
     }
 
     fn from_grid(name: &str, grid: Grid, limits: WorkLimits) -> Result<Draft, SessionError> {
-        let tiling =
-            Tiling::covering(grid.rows(), grid.cols(), MAP_SIZE.0, MAP_SIZE.1).map_err(|e| {
-                SessionError::InvalidEdit {
-                    message: format!("the map cannot be split into 50×50 maps: {e}"),
-                }
-            })?;
+        let tiling = Tiling::covering(grid.rows(), grid.cols(), MAP_SIZE.0, MAP_SIZE.1)
+            .map_err(InvalidEdit::Split)?;
         let world = build(&tiling, &grid, &[], &limits)?;
         let view = world_view(&world);
         Ok(Draft {
@@ -107,34 +102,30 @@ impl Draft {
     /// A name already used or not of letters, digits, `_` and `-`; a cell
     /// outside the map or on an obstacle.
     pub fn add_via_point(&mut self, name: &str, cell: [usize; 2]) -> Result<(), SessionError> {
-        let invalid = |message: String| SessionError::InvalidEdit { message };
         if name.is_empty()
             || !name
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
         {
-            return Err(invalid(format!(
-                "via-point name {name:?}: use ASCII letters, digits, `_` and `-`"
-            )));
+            return Err(InvalidEdit::BadName(name.to_string()).into());
         }
         if self.world.via_points().iter().any(|v| v.name == name) {
-            return Err(invalid(format!("a via-point is already named {name:?}")));
+            return Err(InvalidEdit::NameTaken(name.to_string()).into());
         }
         let at = Cell {
             row: cell[0],
             col: cell[1],
         };
         if !self.grid.contains(at) {
-            return Err(invalid(format!(
-                "cell {cell:?} is outside the {}×{} map",
-                self.grid.rows(),
-                self.grid.cols()
-            )));
+            return Err(InvalidEdit::Outside {
+                cell,
+                rows: self.grid.rows(),
+                cols: self.grid.cols(),
+            }
+            .into());
         }
         if !self.grid.is_free(at) {
-            return Err(invalid(format!(
-                "cell {cell:?} is an obstacle: place via-points on free cells"
-            )));
+            return Err(InvalidEdit::Obstacle(cell).into());
         }
         let mut placed = self.placed.clone();
         placed.push(PointSpec {
@@ -205,9 +196,7 @@ impl Draft {
             }
         }
         if start == target {
-            return Err(SessionError::InvalidEdit {
-                message: format!("the target {target:?} is the start: choose two via-points"),
-            });
+            return Err(InvalidEdit::TargetIsStart(target.to_string()).into());
         }
         let mut ron = String::new();
         let _ = writeln!(ron, "Scenario(\n    name: {:?},", self.name);
@@ -249,9 +238,7 @@ fn build(
     // pads to 50 × 4 000 000 cells).
     sculpt_topo::estimate_work(tiling, placed).check(limits)?;
     let taken: Vec<Cell> = placed.iter().map(|p| p.cell).collect();
-    let padded = tiling.pad(grid).map_err(|e| SessionError::InvalidEdit {
-        message: e.to_string(),
-    })?;
+    let padded = tiling.pad(grid).map_err(InvalidEdit::Split)?;
     let mut points = placed.to_vec();
     points.extend(auto_linkage_avoiding(&padded, tiling, &taken));
     Ok(World::split_within(

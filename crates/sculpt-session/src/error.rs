@@ -1,6 +1,7 @@
 //! The one error type of sessions.
 
 use schemars::JsonSchema;
+use sculpt_grid::GridError;
 use sculpt_learn::LearnError;
 use sculpt_scenario::ScenarioError;
 use sculpt_topo::TopoError;
@@ -76,22 +77,21 @@ pub enum SessionError {
         /// The limit.
         limit: usize,
     },
-    /// The session cannot be saved as a scenario now.
-    #[error("the session cannot be saved as a scenario now: {reason}")]
+    /// The session cannot be saved as a scenario now: the scenario it
+    /// would write does not load (the cause).
+    #[error("the session cannot be saved as a scenario now: {cause}")]
     NotSavable {
-        /// Why the scenario it would write does not load.
-        reason: String,
+        /// Why the scenario it would write does not load (in the message
+        /// too, so it is not also the error's `source`).
+        cause: Box<ScenarioError>,
     },
     /// A request that needs a task before one is chosen (a session opened
     /// on a map).
     #[error("there is no task yet: choose a start and a target first")]
     NoTask,
-    /// An edit of the world or the task that is not valid.
-    #[error("{message}")]
-    InvalidEdit {
-        /// What is wrong.
-        message: String,
-    },
+    /// An edit of a draft's world or task that is not valid.
+    #[error(transparent)]
+    InvalidEdit(#[from] InvalidEdit),
     /// The scenario did not load or does not replay.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
@@ -101,6 +101,50 @@ pub enum SessionError {
     /// The world refused.
     #[error("the world failed: {0}")]
     World(#[from] TopoError),
+}
+
+/// Why an edit of a draft was refused, typed. A loader's error is part
+/// of the message (the API sends the message alone), so it is a field, not
+/// the error's `source`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum InvalidEdit {
+    /// The map file does not load.
+    #[error("{}: the map does not load: {cause}", path.display())]
+    MapFile {
+        /// The server-side path.
+        path: std::path::PathBuf,
+        /// The loader's error.
+        cause: GridError,
+    },
+    /// The uploaded map text is not a map.
+    #[error("the map text does not parse: {0}")]
+    MapText(GridError),
+    /// The map cannot be split into 50×50 maps.
+    #[error("the map cannot be split into 50×50 maps: {0}")]
+    Split(GridError),
+    /// A via-point name not of ASCII letters, digits, `_` and `-`.
+    #[error("via-point name {0:?}: use ASCII letters, digits, `_` and `-`")]
+    BadName(String),
+    /// A via-point name already taken.
+    #[error("a via-point is already named {0:?}")]
+    NameTaken(String),
+    /// A cell outside the map.
+    #[error("cell {cell:?} is outside the {rows}×{cols} map")]
+    Outside {
+        /// The cell `[row, col]`.
+        cell: [usize; 2],
+        /// The map's rows.
+        rows: usize,
+        /// The map's columns.
+        cols: usize,
+    },
+    /// A cell on an obstacle.
+    #[error("cell {0:?} is an obstacle: place via-points on free cells")]
+    Obstacle([usize; 2]),
+    /// A task whose target is its start.
+    #[error("the target {0:?} is the start: choose two via-points")]
+    TargetIsStart(String),
 }
 
 fn applicable_text(names: &[String]) -> String {

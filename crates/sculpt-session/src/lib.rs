@@ -64,7 +64,7 @@ mod view;
 
 pub use crate::curves::{MAX_CURVE_POINTS, MAX_CURVES};
 pub use crate::draft::Draft;
-pub use crate::error::{ErrorCode, SessionError};
+pub use crate::error::{ErrorCode, InvalidEdit, SessionError};
 pub use crate::session::{Opening, Session, SessionLimits};
 pub use crate::view::*;
 // The by-name vocabulary the views are written in.

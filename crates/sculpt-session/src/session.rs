@@ -422,11 +422,8 @@ impl<'s> Session<'s> {
         let anything = sculpt_topo::WorkLimits {
             max_bytes: u64::MAX,
         };
-        Scenario::parse_uploaded_within(&text, "saved.ron", &anything).map_err(|e| {
-            SessionError::NotSavable {
-                reason: e.to_string(),
-            }
-        })?;
+        Scenario::parse_uploaded_within(&text, "saved.ron", &anything)
+            .map_err(|e| SessionError::NotSavable { cause: Box::new(e) })?;
         Ok(text)
     }
 

@@ -292,12 +292,41 @@ fn a_draft_becomes_a_session() {
     d.add_via_point("west", [25, 10]).unwrap();
     d.add_via_point("east", [25, 90]).unwrap();
     assert_eq!(d.revision(), 2);
+    // Refused edits carry a typed cause.
     let e = d.add_via_point("west", [20, 20]).unwrap_err();
+    assert!(
+        matches!(&e, SessionError::InvalidEdit(InvalidEdit::NameTaken(n)) if n == "west"),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("already named"), "{e}");
     let e = d.add_via_point("far", [60, 20]).unwrap_err();
-    assert!(e.to_string().contains("outside"), "{e}");
+    assert!(
+        matches!(
+            e,
+            SessionError::InvalidEdit(InvalidEdit::Outside {
+                cell: [60, 20],
+                rows: 50,
+                cols: 100
+            })
+        ),
+        "{e:?}"
+    );
     let e = d.add_via_point("bad name", [20, 20]).unwrap_err();
+    assert!(
+        matches!(&e, SessionError::InvalidEdit(InvalidEdit::BadName(n)) if n == "bad name"),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("letters"), "{e}");
+    let e = d.scenario_ron("west", "west").unwrap_err();
+    assert!(
+        matches!(&e, SessionError::InvalidEdit(InvalidEdit::TargetIsStart(n)) if n == "west"),
+        "{e:?}"
+    );
+    assert_eq!(e.code(), ErrorCode::InvalidEdit);
+    assert!(matches!(
+        Draft::from_map_text("x", "..#\n.?.").unwrap_err(),
+        SessionError::InvalidEdit(InvalidEdit::MapText(_))
+    ));
     let e = d.scenario_ron("west", "nowhere").unwrap_err();
     assert_eq!(e.code().as_str(), "unknown_via_point");
     let ron = d.scenario_ron("west", "east").unwrap();
@@ -316,6 +345,10 @@ fn obstacles_refuse_via_points() {
     rows[5] = "#".repeat(60);
     let mut d = Draft::from_map_text("walls", &rows.join("\n")).unwrap();
     let e = d.add_via_point("x", [5, 3]).unwrap_err();
+    assert!(
+        matches!(e, SessionError::InvalidEdit(InvalidEdit::Obstacle([5, 3]))),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("obstacle"), "{e}");
 }
 
