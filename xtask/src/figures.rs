@@ -83,10 +83,10 @@ pub(crate) fn all(run: &PaperRun, paper: &Scenario) -> anyhow::Result<Vec<(Strin
 
 fn cell_of(s: &Scenario, name: &str) -> Cell {
     let id = s
-        .world
+        .world()
         .via_point_id(name)
         .expect("routes name via-points of the world");
-    s.world.via_points()[id.0 as usize].cell
+    s.world().via_points()[id.0 as usize].cell
 }
 
 fn world(
@@ -110,7 +110,7 @@ fn world(
         })
         .collect();
     let advice: Vec<(Cell, Cell)> = s
-        .timeline
+        .timeline()
         .iter()
         .filter_map(|st| match st {
             sculpt_scenario::Step::Advise(sculpt_advice::Advice::Pair { state, target }) => Some((
@@ -126,20 +126,20 @@ fn world(
         .map(|(label, &(from, to))| Mark { label, from, to })
         .collect();
     let via: Vec<(String, Cell)> = s
-        .world
+        .world()
         .via_points()
         .iter()
         .map(|v| (v.name.clone(), v.cell))
         .collect();
-    let target = s.task.goals.first().map_or(via[0].1, |g| via[g.get()].1);
-    let tiling = s.world.tiling();
+    let target = s.task().goals.first().map_or(via[0].1, |g| via[g.get()].1);
+    let tiling = s.world().tiling();
     world_svg(&WorldFigure {
         title,
-        grid: s.world.grid(),
+        grid: s.world().grid(),
         map_rows: tiling.map_rows(),
         map_cols: tiling.map_cols(),
         via_points: &via,
-        start: via[s.task.start.get()].1,
+        start: via[s.task().start.get()].1,
         target,
         paths: &paths,
         marks: &marks,

@@ -57,7 +57,7 @@ pub(crate) fn replay_all(
                 if replay.passed() {
                     Outcome::Passed
                 } else {
-                    Outcome::Failed(scenario.name.clone())
+                    Outcome::Failed(scenario.name().to_string())
                 }
             }
             Err(e) => Outcome::Bad(e),
@@ -123,9 +123,9 @@ fn print_summary(s: &Scenario, r: &Replay, elapsed: std::time::Duration) {
     let passed = r.verdicts.iter().filter(|v| v.passed).count();
     crate::say!(
         "{} — {} via-points, {} pairs; {}/{} expectations hold ({:.2} s)",
-        s.name,
-        s.world.via_point_count(),
-        s.graph.pair_count(),
+        s.name(),
+        s.world().via_point_count(),
+        s.graph().pair_count(),
         passed,
         r.verdicts.len(),
         elapsed.as_secs_f64()
@@ -145,7 +145,7 @@ fn print_summary(s: &Scenario, r: &Replay, elapsed: std::time::Duration) {
     if r.verdicts.is_empty() {
         crate::say!(
             "  WARNING: NOTHING WAS CHECKED: {} has no expectations (add expect: [...]; `cargo xtask check` refuses such a file)",
-            s.path.display()
+            s.path().display()
         );
     }
 }

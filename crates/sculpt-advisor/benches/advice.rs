@@ -86,7 +86,7 @@ fn bench_click(c: &mut Criterion, name: &str, scenario: &Scenario, advice: Recom
     let json = click(session.clone(), &advice);
     eprintln!(
         "{name}: {} via-points, {} pairs, snapshot without the world {} bytes",
-        scenario.world.via_points().len(),
+        scenario.world().via_points().len(),
         session.world_view().pairs.len(),
         json.len()
     );
@@ -109,9 +109,9 @@ fn benches(c: &mut Criterion) {
     let large =
         Scenario::parse_uploaded(&large_world(), "large.ron").expect("the large world builds");
     assert!(
-        large.world.via_points().len() >= 1000,
+        large.world().via_points().len() >= 1000,
         "{} via-points",
-        large.world.via_points().len()
+        large.world().via_points().len()
     );
     let mut small = Criterion::default().sample_size(10).configure_from_args();
     bench_click(

@@ -363,7 +363,7 @@ impl Actor {
             )
             .map(|output| Opened {
                 handle,
-                name: scenario.name.clone(),
+                name: scenario.name().to_string(),
                 snapshot: output.into_json(),
             });
         let failed = first.is_err();
@@ -432,7 +432,7 @@ impl Actor {
             Op::SetTask { .. } => return Err(ApiError::not_a_draft("choosing the task")),
             Op::Scenario => {
                 return Ok(Some(Output::Ron {
-                    name: session.scenario().name.clone(),
+                    name: session.scenario().name().to_string(),
                     text: session.to_ron()?,
                 }));
             }
@@ -513,7 +513,7 @@ impl Actor {
         }
         while let Some(Command { op, world, reply }) = self.next() {
             if let Op::SetTask { start, target } = &op {
-                match self.promote(&draft, &name, start, target) {
+                match self.promote(&draft, start, target) {
                     Ok(scenario) => match self.open_promoted(&scenario, &draft, world) {
                         Ok((mut session, output)) => {
                             drop(reply.send(Ok(output)));
@@ -545,18 +545,10 @@ impl Actor {
     }
 
     /// The scenario a draft becomes with its task.
-    fn promote(
-        &self,
-        draft: &Draft,
-        name: &str,
-        start: &str,
-        target: &str,
-    ) -> Result<Scenario, ApiError> {
-        let ron = draft.scenario_ron(start, target)?;
-        // The draft's own limits: a map the server's owner opened may be
-        // larger than an upload may.
-        Scenario::parse_uploaded_within(&ron, &format!("{name}.ron"), &draft.limits())
-            .map_err(scenario_error)
+    /// Within the draft's own limits: a map the server's owner opened may
+    /// be larger than an upload may.
+    fn promote(&self, draft: &Draft, start: &str, target: &str) -> Result<Scenario, ApiError> {
+        Ok(draft.scenario(start, target)?)
     }
 
     /// The learning session of a promoted draft, its revision after the

@@ -621,7 +621,7 @@ fn uploaded_worlds_are_held_to_the_servers_ceiling() {
         "/../../scenarios/paper.ron"
     ))
     .unwrap();
-    let text = paper.to_ron(&paper.timeline, &paper.expect);
+    let text = paper.to_ron(paper.timeline(), paper.expect());
     let refused = client.request(
         "POST",
         "/api/sessions",

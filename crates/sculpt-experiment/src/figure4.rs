@@ -27,21 +27,21 @@ impl Figure4Advice {
     /// Converge, Advise(Pair), Converge` (the paper scenario's shape).
     pub fn of(s: &Scenario) -> Result<Figure4Advice, ExperimentError> {
         let pairs: Vec<(StateId, StateId)> = s
-            .timeline
+            .timeline()
             .iter()
             .filter_map(|st| match st {
                 Step::Advise(Advice::Pair { state, target }) => Some((*state, *target)),
                 _ => None,
             })
             .collect();
-        let shape_ok = s.timeline.len() == 5
-            && matches!(s.timeline[0], Step::Converge(_))
-            && matches!(s.timeline[2], Step::Converge(_))
-            && matches!(s.timeline[4], Step::Converge(_))
+        let shape_ok = s.timeline().len() == 5
+            && matches!(s.timeline()[0], Step::Converge(_))
+            && matches!(s.timeline()[2], Step::Converge(_))
+            && matches!(s.timeline()[4], Step::Converge(_))
             && pairs.len() == 2;
         if !shape_ok {
             return Err(ExperimentError::Shape {
-                scenario: s.path.display().to_string(),
+                scenario: s.path().display().to_string(),
                 expected: "timeline [Converge(a), Advise(Pair(s, a′)), Converge(b), Advise(Pair(t, s)), Converge(c)]",
             });
         }
@@ -171,12 +171,12 @@ impl Ctx<'_> {
         let path = l.greedy_path(self.task.start);
         PhaseRecord {
             label: label.into(),
-            route: Route::of(&self.s.world, &path.states, path.end),
+            route: Route::of(self.s.world(), &path.states, path.end),
             true_value: route_value(
-                &self.s.graph,
+                self.s.graph(),
                 &self.task,
                 &self.p,
-                self.s.params.gamma,
+                self.s.params().gamma,
                 &path.states,
                 path.end,
             ),
@@ -189,11 +189,11 @@ impl Ctx<'_> {
                 value: l.v(self.t),
                 actions: self
                     .s
-                    .graph
+                    .graph()
                     .pairs(self.t)
                     .map(|k| {
                         let k = PairId(k as u32);
-                        let target = self.s.state_name(self.s.graph.target(k)).to_string();
+                        let target = self.s.state_name(self.s.graph().target(k)).to_string();
                         (target, l.q(k), l.user_reward(k))
                     })
                     .collect(),
@@ -208,7 +208,7 @@ impl Ctx<'_> {
         advice: Figure4Advice,
         labels: [&str; 3],
     ) -> Result<(TaskLearner<'_>, Vec<PhaseRecord>, [usize; 2]), ExperimentError> {
-        let mut l = TaskLearner::new(&self.s.graph, self.task.clone(), self.s.params, model)?;
+        let mut l = TaskLearner::new(self.s.graph(), self.task.clone(), self.s.params(), model)?;
         let mut records = Vec::new();
         let mut at = [0; 2];
         let r = l.run(&self.p)?;
@@ -230,7 +230,7 @@ pub fn figure4(s: &Scenario, r: f64) -> Result<Figure4, ExperimentError> {
         s,
         task: Task {
             final_reward: r,
-            ..s.task.clone()
+            ..s.task().clone()
         },
         p: s.known_probabilities()?,
         t: advice.second.0,
@@ -245,9 +245,9 @@ pub fn figure4(s: &Scenario, r: f64) -> Result<Figure4, ExperimentError> {
     )?;
     phases.push(naive.1[2].clone());
     phases.push(no_f2.1[2].clone());
-    let optimal = optimal_learner(&s.graph, &ctx.task, s.params, &ctx.p)?;
-    let k1 = s.graph.applicable(advice.first.0, advice.first.1)?;
-    let k2 = s.graph.applicable(advice.second.0, advice.second.1)?;
+    let optimal = optimal_learner(s.graph(), &ctx.task, s.params(), &ctx.p)?;
+    let k1 = s.graph().applicable(advice.first.0, advice.first.1)?;
+    let k2 = s.graph().applicable(advice.second.0, advice.second.1)?;
     let history = paper
         .history()
         .iter()

@@ -222,14 +222,14 @@ fn describe_execution(e: &sculpt_topo::ExecutionModel) -> String {
 fn setting<'s>(name: &str, s: &'s Scenario, r: f64) -> Result<Setting<'s>, ExperimentError> {
     Ok(Setting {
         name: name.into(),
-        world: &s.world,
-        graph: &s.graph,
+        world: s.world(),
+        graph: s.graph(),
         task: sculpt_learn::Task {
             final_reward: r,
-            ..s.task.clone()
+            ..s.task().clone()
         },
-        params: s.params,
-        execution: s.execution.clone(),
+        params: s.params(),
+        execution: s.execution().clone(),
         p: s.known_probabilities()?,
     })
 }
@@ -249,13 +249,13 @@ impl PaperRun {
         let names = |(a, b): (sculpt_advice::StateId, sculpt_advice::StateId)| {
             format!("({}, a^{})", s.state_name(a), s.state_name(b))
         };
-        let tiling = s.world.tiling();
+        let tiling = s.world().tiling();
         let setup = Setup {
             scenario: format!(
                 "{} ({})",
-                s.name,
-                s.path.file_name().map_or_else(
-                    || s.path.display().to_string(),
+                s.name(),
+                s.path().file_name().map_or_else(
+                    || s.path().display().to_string(),
                     |f| f.to_string_lossy().into_owned()
                 )
             ),
@@ -265,11 +265,11 @@ impl PaperRun {
                 tiling.map_rows(),
                 tiling.map_cols(),
             ),
-            via_points: s.graph.states(),
-            pairs: s.graph.pair_count(),
-            gamma: s.params.gamma,
-            alpha_v: s.params.alpha_v,
-            execution: describe_execution(&s.execution),
+            via_points: s.graph().states(),
+            pairs: s.graph().pair_count(),
+            gamma: s.params().gamma,
+            alpha_v: s.params().alpha_v,
+            execution: describe_execution(s.execution()),
             advice: [names(advice.first), names(advice.second)],
         };
         if config.final_rewards.is_empty()
@@ -431,7 +431,7 @@ fn more_studies(
             final_reward: r,
             ..gen_task
         },
-        params: inputs.paper.params,
+        params: inputs.paper.params(),
         execution: generated.execution.clone(),
         p: gen_p,
     });
@@ -451,12 +451,13 @@ fn more_studies(
 fn adversarial(s: &Scenario, r: f64) -> Result<PhaseRecord, ExperimentError> {
     let task = sculpt_learn::Task {
         final_reward: r,
-        ..s.task.clone()
+        ..s.task().clone()
     };
     let p = s.known_probabilities()?;
-    let mut l = sculpt_learn::TaskLearner::new(&s.graph, task.clone(), s.params, s.model.clone())?;
+    let mut l =
+        sculpt_learn::TaskLearner::new(s.graph(), task.clone(), s.params(), s.model().clone())?;
     l.run(&p)?;
-    for step in &s.timeline {
+    for step in s.timeline() {
         if let sculpt_scenario::Step::Advise(a) = step {
             l.advise(a, &p)?;
         }
@@ -465,12 +466,12 @@ fn adversarial(s: &Scenario, r: f64) -> Result<PhaseRecord, ExperimentError> {
     let path = l.greedy_path(task.start);
     Ok(PhaseRecord {
         label: "adversarial".into(),
-        route: Route::of(&s.world, &path.states, path.end),
+        route: Route::of(s.world(), &path.states, path.end),
         true_value: sculpt_learn::route_value(
-            &s.graph,
+            s.graph(),
             &task,
             &p,
-            s.params.gamma,
+            s.params().gamma,
             &path.states,
             path.end,
         ),

@@ -45,7 +45,7 @@ fn figure4_at_r1_has_three_different_paths_for_the_papers_reason() {
     // Cells: the route's controllers joined, from the start's cell to the
     // target's.
     let cell = |n: &str| {
-        let v = &s.world.via_points()[s.world.via_point_id(n).unwrap().0 as usize];
+        let v = &s.world().via_points()[s.world().via_point_id(n).unwrap().0 as usize];
         (v.cell.row, v.cell.col)
     };
     assert_eq!(c.route.cells.first(), Some(&cell("start")));

@@ -88,7 +88,10 @@ pub enum ScenarioError {
     Invalid {
         /// The offending value.
         location: Location,
-        /// What is wrong.
+        /// What kind of problem it is, for a program to branch on (boxed:
+        /// errors stay small).
+        problem: Box<Problem>,
+        /// What is wrong, in words.
         message: String,
         /// How to fix it (may be empty).
         hint: String,
@@ -116,6 +119,67 @@ pub enum ScenarioError {
     },
 }
 
+/// What kind of problem a [`ScenarioError::Invalid`] is: the typed part
+/// of the error, for a program (a binding, an advisor) to branch on; the
+/// message says it in words and the location says where.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Problem {
+    /// A via-point or feature name not in the world.
+    UnknownName {
+        /// A via-point or a feature.
+        kind: sculpt_topo::ItemKind,
+        /// The name given.
+        name: String,
+        /// Up to three known names close to it ([`sculpt_topo::closest_names`]).
+        closest: Vec<String>,
+    },
+    /// An action that is not applicable at its state.
+    NotApplicable {
+        /// The state.
+        state: String,
+        /// The action's target.
+        action: String,
+        /// The targets of the actions applicable at the state.
+        applicable: Vec<String>,
+    },
+    /// A recommended via-point with no path to it.
+    Unreachable {
+        /// The via-point recommended.
+        state: String,
+        /// Where the path would start.
+        from: String,
+    },
+    /// An expectation naming a phase the timeline does not have.
+    UnknownPhase {
+        /// The phase named.
+        phase: String,
+    },
+    /// A number that is NaN, infinite or outside its range (or a count of
+    /// maps that does not match the layout).
+    OutOfRange,
+    /// A name or phase label given twice, or two via-points on one cell.
+    Duplicate,
+    /// A via-point or feature with an invalid name, outside the world or
+    /// on an obstacle.
+    BadPoint,
+    /// An inline grid that is not a grid, or a map of the wrong size.
+    BadGrid,
+    /// Something required is missing or empty: the file, the maps, the
+    /// rows, the timeline, the expectations.
+    Missing,
+    /// Settings that do not go together: an `Explore` step with P known, a
+    /// target that is the start, a limit an upload may not raise, …
+    Conflict,
+    /// A file name in a scenario that may read none (an upload).
+    NamesAFile,
+    /// A world above its work limit.
+    TooLarge,
+    /// A map or points file that does not load, or a grid that cannot be
+    /// laid out (the cause is the error's source).
+    Load,
+}
+
 fn hint_text(hint: &str) -> String {
     if hint.is_empty() {
         String::new()
@@ -125,6 +189,15 @@ fn hint_text(hint: &str) -> String {
 }
 
 impl ScenarioError {
+    /// What kind of problem an [`ScenarioError::Invalid`] is (`None` for
+    /// the other variants, whose variant is their kind).
+    pub fn problem(&self) -> Option<&Problem> {
+        match self {
+            ScenarioError::Invalid { problem, .. } => Some(&**problem),
+            _ => None,
+        }
+    }
+
     /// The place in a file this error points at, if it has one.
     pub fn location(&self) -> Option<&Location> {
         match self {
@@ -189,11 +262,13 @@ impl Places<'_> {
     pub fn invalid(
         &self,
         path: &str,
+        problem: Problem,
         message: impl Into<String>,
         hint: impl Into<String>,
     ) -> ScenarioError {
         ScenarioError::Invalid {
             location: self.location(path),
+            problem: Box::new(problem),
             message: message.into(),
             hint: hint.into(),
             source: None,
@@ -209,6 +284,7 @@ impl Places<'_> {
     ) -> ScenarioError {
         ScenarioError::Invalid {
             location: self.location(path),
+            problem: Box::new(Problem::Load),
             message: message.into(),
             hint: String::new(),
             source: Some(source.into()),

@@ -46,6 +46,7 @@
 #![deny(missing_docs)]
 
 mod build;
+mod builder;
 pub mod by_name;
 mod dto;
 mod error;
@@ -56,10 +57,11 @@ mod scenario;
 mod spans;
 mod write;
 
+pub use crate::builder::ScenarioBuilder;
 pub use crate::by_name::{
     NamedCheck, Neutralised, Observed, OutsideBounds, Recommendation, Route, RouteEnd,
 };
-pub use crate::error::{Cause, Location, ScenarioError};
+pub use crate::error::{Cause, Location, Problem, ScenarioError};
 
 /// The README's code examples, compiled as doctests.
 #[cfg(doctest)]

@@ -139,6 +139,7 @@ impl Scenario {
         if self.expect.is_empty() {
             return Err(self.places().invalid(
                 "expect",
+                crate::error::Problem::Missing,
                 "the scenario has no expectations: a replay would check nothing",
                 "add expect: [(\"PHASE\", ReachesTarget), ...] naming a Converge or Explore label",
             ));
@@ -154,7 +155,7 @@ impl Scenario {
         let places = self.places();
         match e {
             LearnError::Advice(AdviceError::NoPath { from, to }) => places.invalid(
-                &at,
+                &at, crate::error::Problem::Unreachable { state: name(to), from: name(from) },
                 format!(
                     "via-point {} cannot be reached from {}: there is no path to recommend",
                     name(to),
@@ -164,6 +165,16 @@ impl Scenario {
             ),
             LearnError::Advice(AdviceError::NotApplicable { state, target }) => places.invalid(
                 &at,
+                crate::error::Problem::NotApplicable {
+                    state: name(state),
+                    action: name(target),
+                    applicable: self
+                        .graph
+                        .targets(StateId(state))
+                        .iter()
+                        .map(|&t| name(t))
+                        .collect(),
+                },
                 format!(
                     "action a^{} is not applicable at via-point {}",
                     name(target),
@@ -401,6 +412,7 @@ impl Scenario {
             ProbabilitySource::Learnt { .. } => {
                 return Err(places.invalid(
                     "learning.probabilities",
+                    crate::error::Problem::Conflict,
                     "the speed-up is measured in sweeps with P known, but the scenario learns P",
                     "use probabilities: Known(...)",
                 ));

@@ -18,7 +18,7 @@ use crate::{Phase, ProbabilitySource, Scenario, ScenarioError, Step};
 /// convergence run between them is the only difference from exploring
 /// their episodes in one step).
 ///
-/// Stepping it through `scenario.timeline` is exactly
+/// Stepping it through `scenario.timeline()` is exactly
 /// [`Scenario::replay`]; any other sequence of [`Step`]s (one an advisor
 /// chooses as it goes) runs the same way. Cloning it forks the run: the
 /// clone continues identically, simulator and random streams included.
@@ -30,7 +30,7 @@ use crate::{Phase, ProbabilitySource, Scenario, ScenarioError, Step};
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.ron");
 /// let scenario = Scenario::load(path)?;
 /// let mut replayer = Replayer::new(&scenario)?;
-/// for step in &scenario.timeline {
+/// for step in scenario.timeline() {
 ///     replayer.step(step)?;
 /// }
 /// assert_eq!(replayer.phases(), scenario.replay()?.phases);

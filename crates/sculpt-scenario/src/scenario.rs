@@ -74,40 +74,123 @@ pub enum ProbabilitySource {
 }
 
 /// A validated scenario, ready to replay.
+///
+/// Its parts are read through methods and cannot be changed in place: a
+/// scenario is only ever made by validating a whole (a file, a text, or a
+/// [`crate::ScenarioBuilder`]), so what [`Scenario::to_ron`] writes is
+/// always what it holds. To change one, build another.
+///
+/// ```compile_fail
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/paper.ron");
+/// let mut scenario = sculpt_scenario::Scenario::load(path).unwrap();
+/// scenario.params.gamma = 0.5; // private: a scenario is not edited in place
+/// ```
 #[derive(Debug)]
 pub struct Scenario {
     /// The scenario's name.
-    pub name: String,
+    pub(crate) name: String,
     /// Free text.
-    pub description: String,
+    pub(crate) description: String,
     /// The file it was loaded from (normalised: `a/../b` is `b`).
-    pub path: PathBuf,
+    pub(crate) path: PathBuf,
     /// The world.
-    pub world: World,
+    pub(crate) world: World,
     /// The learner's graph of the world (`graph_of`).
-    pub graph: Graph,
+    pub(crate) graph: Graph,
     /// The task (goals empty for a feature target until it is seen).
-    pub task: Task,
+    pub(crate) task: Task,
     /// What the target is.
-    pub target: Target,
+    pub(crate) target: Target,
     /// Learning parameters.
-    pub params: LearnParams,
+    pub(crate) params: LearnParams,
     /// How advice becomes reward.
-    pub model: RewardModel,
+    pub(crate) model: RewardModel,
     /// How controllers execute.
-    pub execution: ExecutionModel,
+    pub(crate) execution: ExecutionModel,
     /// Known or learnt P.
-    pub probabilities: ProbabilitySource,
+    pub(crate) probabilities: ProbabilitySource,
     /// Seed of the simulator and of exploration.
-    pub seed: u64,
+    pub(crate) seed: u64,
     /// The timeline.
-    pub timeline: Vec<Step>,
+    pub(crate) timeline: Vec<Step>,
     /// The expectations.
-    pub expect: Vec<Expectation>,
+    pub(crate) expect: Vec<Expectation>,
     /// Where each value of the file is, for located errors.
     pub(crate) spans: Spans,
-    /// The file as parsed, for [`Scenario::to_ron`].
+    /// The file as parsed (or as built), for [`Scenario::to_ron`].
     pub(crate) dto: ScenarioDto,
+}
+
+impl Scenario {
+    /// The scenario's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Free text.
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+
+    /// The file it was loaded from (normalised: `a/../b` is `b`).
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The world.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The learner's graph of the world (`graph_of`).
+    pub fn graph(&self) -> &Graph {
+        &self.graph
+    }
+
+    /// The task (goals empty for a feature target until it is seen).
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
+
+    /// What the target is.
+    pub fn target(&self) -> Target {
+        self.target
+    }
+
+    /// Learning parameters.
+    pub fn params(&self) -> LearnParams {
+        self.params
+    }
+
+    /// How advice becomes reward.
+    pub fn model(&self) -> &RewardModel {
+        &self.model
+    }
+
+    /// How controllers execute.
+    pub fn execution(&self) -> &ExecutionModel {
+        &self.execution
+    }
+
+    /// Known or learnt P.
+    pub fn probabilities(&self) -> &ProbabilitySource {
+        &self.probabilities
+    }
+
+    /// Seed of the simulator and of exploration.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// The timeline.
+    pub fn timeline(&self) -> &[Step] {
+        &self.timeline
+    }
+
+    /// The expectations.
+    pub fn expect(&self) -> &[Expectation] {
+        &self.expect
+    }
 }
 
 impl Scenario {
@@ -207,7 +290,7 @@ impl Scenario {
         };
         if text.trim().is_empty() {
             return Err(places.invalid(
-                "",
+                "", crate::error::Problem::Missing,
                 "empty scenario file",
                 "a scenario is `Scenario(name: ..., world: ..., task: ..., timeline: [...], expect: [...])`",
             ));

@@ -4,7 +4,7 @@
 use sculpt_advice::Advice;
 
 use crate::dto::{CheckDto, ExpectDto, PointDto, RecommendDto, ScenarioDto, StepDto, WorldDto};
-use crate::{Check, Expectation, Scenario, Step};
+use crate::{Check, Expectation, Scenario, ScenarioError, Step};
 
 impl Scenario {
     /// This scenario as RON text that [`Scenario::parse`] and
@@ -22,7 +22,35 @@ impl Scenario {
     /// are written as they were read (numbers in their shortest form that
     /// reads back exactly; defaults spelt out), and via-points by name.
     pub fn to_ron(&self, timeline: &[Step], expect: &[Expectation]) -> String {
-        let dto = ScenarioDto {
+        text_of(&self.saved_dto(timeline, expect))
+    }
+
+    /// This scenario with `timeline` and `expect` in place of its own, its
+    /// world inline (as [`Scenario::to_ron`] writes it), validated by the
+    /// same code that validates a file — without writing text and parsing
+    /// it back. What an advisor's Save checks before it writes.
+    ///
+    /// # Errors
+    /// As [`Scenario::parse_uploaded`]: a timeline or expectation that a
+    /// scenario may not hold (an `Explore` step with P known, an
+    /// expectation naming no phase, …), located at `<NAME> (saved):1:1`
+    /// with the value named in the message.
+    pub fn with_timeline(
+        &self,
+        timeline: &[Step],
+        expect: &[Expectation],
+    ) -> Result<Scenario, ScenarioError> {
+        let file = std::path::PathBuf::from(format!("{} (saved)", self.name));
+        // A scenario loaded from a file may have raised its work limit:
+        // the saved one keeps it.
+        let anything = sculpt_topo::WorkLimits {
+            max_bytes: u64::MAX,
+        };
+        crate::builder::lower(self.saved_dto(timeline, expect), &file, anything)
+    }
+
+    fn saved_dto(&self, timeline: &[Step], expect: &[Expectation]) -> ScenarioDto {
+        ScenarioDto {
             name: self.name.clone(),
             description: self.description.clone(),
             world: self.grid_world(),
@@ -31,18 +59,24 @@ impl Scenario {
             rewards: self.dto.rewards.clone(),
             timeline: timeline.iter().map(|s| self.step_dto(s)).collect(),
             expect: expect.iter().map(|e| self.expect_dto(e)).collect(),
-        };
-        let config = ron::ser::PrettyConfig::new()
-            .struct_names(true)
-            .new_line("\n".to_string());
-        let text = ron::ser::to_string_pretty(&dto, config)
-            .expect("a scenario's names, numbers and lists are RON");
-        format!(
-            "// Saved by sculpt (Scenario::to_ron): the world's grid is inline, so this\n\
-             // file reads no other file.\n{text}\n"
-        )
+        }
     }
+}
 
+/// A scenario DTO as the RON text every writer produces.
+pub(crate) fn text_of(dto: &ScenarioDto) -> String {
+    let config = ron::ser::PrettyConfig::new()
+        .struct_names(true)
+        .new_line("\n".to_string());
+    let text = ron::ser::to_string_pretty(dto, config)
+        .expect("a scenario's names, numbers and lists are RON");
+    format!(
+        "// Saved by sculpt (Scenario::to_ron): the world's grid is inline, so this\n\
+         // file reads no other file.\n{text}\n"
+    )
+}
+
+impl Scenario {
     /// The world as a `Grid` world section.
     fn grid_world(&self) -> WorldDto {
         let world = &self.world;

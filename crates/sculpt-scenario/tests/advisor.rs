@@ -47,7 +47,7 @@ fn stepping_the_timeline_is_the_replay() {
         let replay = s.replay().unwrap();
         let mut r = Replayer::new(&s).unwrap();
         let mut returned = Vec::new();
-        for step in &s.timeline {
+        for step in s.timeline() {
             let phase = r.step(step).unwrap();
             let labelled = matches!(step, Step::Converge(_) | Step::Explore(..));
             assert_eq!(phase.is_some(), labelled, "{step:?}");
@@ -65,7 +65,7 @@ fn stepping_the_timeline_is_the_replay() {
         assert_eq!(again.pairs, last.pairs);
         assert_eq!(again.greedy_path, last.greedy_path);
         assert_eq!(again.label, "again");
-        assert_eq!(r.probabilities().as_slice().len(), s.graph.pair_count());
+        assert_eq!(r.probabilities().as_slice().len(), s.graph().pair_count());
     }
 }
 
@@ -86,7 +86,7 @@ fn exploring_with_progress_is_the_explore_step() {
     for name in ["learnt-p.ron", "feature-target.ron"] {
         let s = load(name);
         let (mut plain, mut shown) = (Replayer::new(&s).unwrap(), Replayer::new(&s).unwrap());
-        for step in &s.timeline {
+        for step in s.timeline() {
             let want = plain.step(step).unwrap();
             let got = match step {
                 Step::Explore(episodes, label) => {
@@ -178,9 +178,9 @@ fn a_grid_world_is_the_paper_world() {
     let grid = Scenario::parse_uploaded(&paper_with_world(&world), "grid.ron")
         .unwrap_or_else(|e| panic!("{e}"));
     // The Maps layout of 2×2 50×50 maps is the same tiling.
-    assert_eq!(grid.world.tiling().map_rows(), 50);
-    assert_eq!(grid.world.tiling().len(), 4);
-    assert_same_world(&grid.world, &paper.world);
+    assert_eq!(grid.world().tiling().map_rows(), 50);
+    assert_eq!(grid.world().tiling().len(), 4);
+    assert_same_world(grid.world(), paper.world());
     let (want, got) = (paper.replay().unwrap(), grid.replay().unwrap());
     assert_eq!(got.phases, want.phases);
     assert!(got.passed(), "{:?}", got.verdicts);
@@ -206,8 +206,8 @@ fn a_grid_world_is_the_split_world_of_its_grid() {
     let rows: Vec<String> = paper_rows().iter().map(|r| format!("{r:?}")).collect();
     let grid = scenario(format!("Grid(rows: [{}], {tail})", rows.join(", ")));
     let grid = Scenario::parse_uploaded(&grid, "grid.ron").unwrap_or_else(|e| panic!("{e}"));
-    assert!(split.world.via_points().iter().any(|v| v.is_linkage()));
-    assert_same_world(&grid.world, &split.world);
+    assert!(split.world().via_points().iter().any(|v| v.is_linkage()));
+    assert_same_world(grid.world(), split.world());
     let (want, got) = (split.replay().unwrap(), grid.replay().unwrap());
     assert_eq!(got.phases, want.phases);
     assert!(got.passed(), "{:?}", got.verdicts);
@@ -221,27 +221,33 @@ fn a_saved_scenario_replays_to_the_same_route() {
         .collect();
     scenarios.push(documented_example());
     for s in &scenarios {
-        let text = s.to_ron(&s.timeline, &s.expect);
+        let text = s.to_ron(s.timeline(), s.expect());
         let saved = Scenario::parse_uploaded(&text, "x.ron")
-            .unwrap_or_else(|e| panic!("{}: {e}\n{text}", s.name));
+            .unwrap_or_else(|e| panic!("{}: {e}\n{text}", s.name()));
         let reparsed = Scenario::parse(&text, Path::new("x.ron")).unwrap();
-        assert_same_world(&saved.world, &s.world);
-        assert_same_world(&reparsed.world, &s.world);
-        assert_eq!((&saved.name, &saved.description), (&s.name, &s.description));
-        assert_eq!((&saved.task, saved.params), (&s.task, s.params));
-        assert_eq!(format!("{:?}", saved.model), format!("{:?}", s.model));
-        assert_eq!(saved.execution, s.execution);
+        assert_same_world(saved.world(), s.world());
+        assert_same_world(reparsed.world(), s.world());
         assert_eq!(
-            (&saved.probabilities, saved.seed),
-            (&s.probabilities, s.seed)
+            (&saved.name(), &saved.description()),
+            (&s.name(), &s.description())
         );
-        assert_eq!((&saved.timeline, &saved.expect), (&s.timeline, &s.expect));
+        assert_eq!((&saved.task(), saved.params()), (&s.task(), s.params()));
+        assert_eq!(format!("{:?}", saved.model()), format!("{:?}", s.model()));
+        assert_eq!(saved.execution(), s.execution());
+        assert_eq!(
+            (&saved.probabilities(), saved.seed()),
+            (&s.probabilities(), s.seed())
+        );
+        assert_eq!(
+            (&saved.timeline(), &saved.expect()),
+            (&s.timeline(), &s.expect())
+        );
         let (want, got) = (s.replay().unwrap(), saved.replay().unwrap());
         // Phases compare greedy paths and every pair's P, rewards and Q
         // with ==: bit for bit.
-        assert_eq!(got, want, "{}", s.name);
+        assert_eq!(got, want, "{}", s.name());
         // Saving the saved scenario writes the same text.
-        assert_eq!(saved.to_ron(&saved.timeline, &saved.expect), text);
+        assert_eq!(saved.to_ron(saved.timeline(), saved.expect()), text);
     }
 }
 
@@ -250,7 +256,7 @@ fn a_session_is_saved_with_its_own_timeline() {
     let s = load("paper.ron");
     let timeline = vec![
         Step::Converge("plain".into()),
-        s.timeline[1].clone(),
+        s.timeline()[1].clone(),
         Step::Sweeps(3),
         Step::Converge("advised".into()),
     ];
@@ -260,8 +266,8 @@ fn a_session_is_saved_with_its_own_timeline() {
         "{text}"
     );
     let saved = Scenario::parse_uploaded(&text, "session.ron").unwrap();
-    assert_eq!(saved.timeline, timeline);
-    assert!(saved.expect.is_empty());
+    assert_eq!(saved.timeline(), timeline);
+    assert!(saved.expect().is_empty());
     let mut r = Replayer::new(&s).unwrap();
     for step in &timeline {
         r.step(step).unwrap();
@@ -289,7 +295,7 @@ fn learnt_p_with(epsilon: f64, timeline: &str) -> Scenario {
 fn explore_steps_continue_one_exploration() {
     let counts = |s: &Scenario| {
         let mut r = Replayer::new(s).unwrap();
-        for step in &s.timeline {
+        for step in s.timeline() {
             r.step(step).unwrap();
         }
         r.exploration().counts().clone()

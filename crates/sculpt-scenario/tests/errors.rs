@@ -571,8 +571,8 @@ fn uploaded_error(name: &str, text: &str) -> String {
 #[test]
 fn a_grid_world_loads_from_its_text_alone() {
     let s = Scenario::parse_uploaded(GRID, "g.ron").unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(s.world.tiling().len(), 2, "3×6 cells in 3×3 maps");
-    assert!(s.world.via_points()[1].is_linkage());
+    assert_eq!(s.world().tiling().len(), 2, "3×6 cells in 3×3 maps");
+    assert!(s.world().via_points()[1].is_linkage());
     assert!(s.replay().unwrap().passed());
 }
 
@@ -679,4 +679,56 @@ fn an_uploaded_scenario_cannot_name_files() {
             Scenario::load(&file).unwrap();
         }
     }
+}
+
+/// Every located error of the table has a typed kind, and the kinds are
+/// the ones a program would branch on (a sample of every kind).
+#[test]
+fn every_error_has_its_kind() {
+    use sculpt_scenario::Problem as P;
+    let kind = |name: &str| -> Option<P> {
+        let (_, text, _) = cases().into_iter().find(|(n, _, _)| *n == name)?;
+        let (e, _) = error_of(name, &text);
+        e.problem().cloned()
+    };
+    let via = sculpt_topo::ItemKind::ViaPoint;
+    assert_eq!(
+        kind("unknown-via.ron"),
+        Some(P::UnknownName {
+            kind: via,
+            name: "hall-x".into(),
+            closest: vec!["hall-e".into(), "hall-n".into(), "hall-s".into()],
+        })
+    );
+    assert!(matches!(
+        kind("feature-unknown.ron"),
+        Some(P::UnknownName {
+            kind: sculpt_topo::ItemKind::Feature,
+            ..
+        })
+    ));
+    assert!(matches!(kind("phase.ron"), Some(P::UnknownPhase { .. })));
+    for (name, want) in [
+        ("empty.ron", P::Missing),
+        ("empty-timeline.ron", P::Missing),
+        ("gamma.ron", P::OutOfRange),
+        ("epsilon.ron", P::OutOfRange),
+        ("negative-r.ron", P::OutOfRange),
+        ("twice.ron", P::Duplicate),
+        ("dup-inline.ron", P::Duplicate),
+        ("shared.ron", P::Duplicate),
+        ("obstacle.ron", P::BadPoint),
+        ("name.ron", P::BadPoint),
+        ("same.ron", P::Conflict),
+        ("explore.ron", P::Conflict),
+        ("speedup-learnt.ron", P::Conflict),
+        ("map.ron", P::Load),
+    ] {
+        assert_eq!(kind(name).as_ref(), Some(&want), "{name}");
+    }
+    let pair = kind("intermediate-pair.ron");
+    assert!(
+        matches!(&pair, Some(P::NotApplicable { applicable, .. }) if !applicable.is_empty()),
+        "{pair:?}"
+    );
 }

@@ -2,11 +2,11 @@
 //! linkage via-points, to which a person adds via-points before choosing a
 //! start and a target.
 
-use std::fmt::Write as _;
 use std::path::Path;
 
-use sculpt_grid::{Cell, Grid, LoadOptions, Tiling, load_map};
-use sculpt_topo::{PointSpec, WorkLimits, World, WorldConfig, auto_linkage_avoiding};
+use sculpt_grid::{Cell, Grid, LoadOptions, load_map};
+use sculpt_scenario::{NamedCheck, Scenario};
+use sculpt_topo::{ExecutionModel, Layout, PointSpec, TopoError, WorkLimits, World, WorldConfig};
 
 use crate::view::*;
 use crate::{InvalidEdit, SessionError};
@@ -20,7 +20,6 @@ const MAP_SIZE: (usize, usize) = (50, 50);
 pub struct Draft {
     name: String,
     grid: Grid,
-    tiling: Tiling,
     placed: Vec<PointSpec>,
     world: World,
     view: WorldView,
@@ -79,14 +78,11 @@ impl Draft {
     }
 
     fn from_grid(name: &str, grid: Grid, limits: WorkLimits) -> Result<Draft, SessionError> {
-        let tiling = Tiling::covering(grid.rows(), grid.cols(), MAP_SIZE.0, MAP_SIZE.1)
-            .map_err(InvalidEdit::Split)?;
-        let world = build(&tiling, &grid, &[], &limits)?;
+        let world = build(&grid, &[], &limits)?;
         let view = world_view(&world);
         Ok(Draft {
             name: name.to_string(),
             grid,
-            tiling,
             placed: Vec::new(),
             world,
             view,
@@ -132,7 +128,7 @@ impl Draft {
             name: name.to_string(),
             cell: at,
         });
-        let world = build(&self.tiling, &self.grid, &placed, &self.limits)?;
+        let world = build(&self.grid, &placed, &self.limits)?;
         self.view = world_view(&world);
         self.world = world;
         self.placed = placed;
@@ -180,13 +176,16 @@ impl Draft {
         &self.view
     }
 
-    /// A self-contained scenario of this world with the task of reaching
-    /// `target` from `start` (R = 1, P known, 0.995 per cell), to open with
-    /// `sculpt_scenario::Scenario::parse_uploaded`.
+    /// The scenario of this world with the task of reaching `target` from
+    /// `start` (R = 1, P known, 0.995 per cell, one `Converge("initial")`
+    /// expected to reach the target), self-contained (its world inline),
+    /// built by [`sculpt_scenario::ScenarioBuilder`] within the draft's
+    /// limits: no scenario text is written.
     ///
     /// # Errors
-    /// An unknown via-point name, or a target equal to the start.
-    pub fn scenario_ron(&self, start: &str, target: &str) -> Result<String, SessionError> {
+    /// An unknown via-point name, or a target equal to the start; the
+    /// scenario's validation.
+    pub fn scenario(&self, start: &str, target: &str) -> Result<Scenario, SessionError> {
         for name in [start, target] {
             if self.world.via_point_id(name).is_err() {
                 return Err(crate::session::unknown(
@@ -198,57 +197,37 @@ impl Draft {
         if start == target {
             return Err(InvalidEdit::TargetIsStart(target.to_string()).into());
         }
-        let mut ron = String::new();
-        let _ = writeln!(ron, "Scenario(\n    name: {:?},", self.name);
-        ron.push_str("    world: Grid(\n        rows: [\n");
-        for line in &self.view.grid {
-            let _ = writeln!(ron, "            \"{line}\",");
-        }
-        let _ = writeln!(
-            ron,
-            "        ],\n        map_size: ({}, {}),\n        auto_linkage: false,\n        via_points: [",
-            MAP_SIZE.0, MAP_SIZE.1
-        );
+        let mut builder = Scenario::builder(&self.name).grid(&self.grid, MAP_SIZE);
         for v in self.world.via_points() {
-            let _ = writeln!(
-                ron,
-                "            ({:?}, {}, {}),",
-                v.name, v.cell.row, v.cell.col
-            );
+            builder = builder.via_point(&v.name, v.cell.row, v.cell.col);
         }
-        ron.push_str("        ],\n    ),\n");
-        let _ = writeln!(
-            ron,
-            "    task: Task(start: {start:?}, target: ViaPoint({target:?})),\n    learning: Learning(probabilities: Known(LengthDecay(per_cell: 0.995))),\n    timeline: [Converge(\"initial\")],\n    expect: [(\"initial\", ReachesTarget)],\n)"
-        );
-        Ok(ron)
+        Ok(builder
+            .reach(start, target)
+            .known(&ExecutionModel::LengthDecay { per_cell: 0.995 })
+            .converge("initial")
+            .expect("initial", NamedCheck::ReachesTarget)
+            .within(self.limits)
+            .build()?)
     }
 }
 
 /// The world of a draft: the placed via-points, then the linkage
-/// via-points on the shared borders (avoiding the placed cells).
-fn build(
-    tiling: &Tiling,
-    grid: &Grid,
-    placed: &[PointSpec],
-    limits: &WorkLimits,
-) -> Result<World, SessionError> {
-    // The padded grid alone is counted by the estimate: refuse before
-    // padding a map too large for the limits (a 1 × 4 000 000 text map
-    // pads to 50 × 4 000 000 cells).
-    sculpt_topo::estimate_work(tiling, placed).check(limits)?;
-    let taken: Vec<Cell> = placed.iter().map(|p| p.cell).collect();
-    let padded = tiling.pad(grid).map_err(InvalidEdit::Split)?;
-    let mut points = placed.to_vec();
-    points.extend(auto_linkage_avoiding(&padded, tiling, &taken));
-    Ok(World::split_within(
-        tiling,
-        grid,
-        &points,
-        &[],
-        &WorldConfig::PAPER,
-        limits,
-    )?)
+/// via-points on the shared borders (avoiding the placed cells), laid out
+/// by the routine scenario files use ([`World::lay_out`]).
+fn build(grid: &Grid, placed: &[PointSpec], limits: &WorkLimits) -> Result<World, SessionError> {
+    let layout = Layout {
+        map_size: MAP_SIZE,
+        auto_linkage: true,
+        config: WorldConfig::PAPER,
+        limits: *limits,
+    };
+    match World::lay_out(grid, placed, &[], &layout) {
+        Ok(laid) => Ok(laid.world),
+        Err(failed) => match failed.error {
+            TopoError::Grid(e) => Err(InvalidEdit::Split(e).into()),
+            e => Err(e.into()),
+        },
+    }
 }
 
 /// A file stem made into a scenario name.

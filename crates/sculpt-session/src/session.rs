@@ -135,7 +135,7 @@ impl<'s> Session<'s> {
         limits: &SessionLimits,
     ) -> Result<Session<'s>, SessionError> {
         let index = scenario
-            .world
+            .world()
             .via_points()
             .iter()
             .enumerate()
@@ -156,12 +156,12 @@ impl<'s> Session<'s> {
             revision: 0,
             world_revision: 0,
             previous_route: None,
-            world: crate::draft::world_view(&scenario.world),
+            world: crate::draft::world_view(scenario.world()),
             index,
         };
         let groups = match opening {
             Opening::Fresh => vec![vec![Step::Converge("initial".into())]],
-            Opening::KeepTimeline => fold(groups(&scenario.timeline), limits.max_steps),
+            Opening::KeepTimeline => fold(groups(scenario.timeline()), limits.max_steps),
         };
         let mut curves = Curves::default();
         for (g, group) in groups.into_iter().enumerate() {
@@ -280,7 +280,7 @@ impl<'s> Session<'s> {
         let step = Step::Explore(episodes, label.clone());
         let mut replayer = self.current.clone();
         let mut curves = self.curves.clone();
-        let (scenario, start) = (self.scenario, self.scenario.task.start);
+        let (scenario, start) = (self.scenario, self.scenario.task().start);
         let result = replayer.explore_with_progress(
             episodes,
             EXPLORE_CHUNKS,
@@ -349,11 +349,11 @@ impl<'s> Session<'s> {
     /// The session's state, by names; the world only if `with_world`
     /// (it is large and changes only when edited).
     pub fn snapshot(&self, with_world: bool) -> Snapshot {
-        let task = &self.scenario.task;
+        let task = &self.scenario.task();
         let name = |s: StateId| self.name(s).to_string();
-        let target = match self.scenario.target {
+        let target = match self.scenario.target() {
             sculpt_learn::Target::Feature(f) => TargetView::Feature {
-                name: self.scenario.world.feature(f).name.clone(),
+                name: self.scenario.world().feature(f).name.clone(),
             },
             sculpt_learn::Target::States => match task.goals.first() {
                 Some(&g) => TargetView::ViaPoint { name: name(g) },
@@ -363,8 +363,8 @@ impl<'s> Session<'s> {
         Snapshot {
             revision: self.revision,
             scenario: ScenarioView {
-                name: self.scenario.name.clone(),
-                description: self.scenario.description.clone(),
+                name: self.scenario.name().to_string(),
+                description: self.scenario.description().to_string(),
             },
             world: with_world.then(|| self.world.clone()),
             world_revision: self.world_revision,
@@ -373,8 +373,8 @@ impl<'s> Session<'s> {
                 target,
                 final_reward: task.final_reward,
                 probabilities_learnt: self.probabilities_learnt(),
-                rewards: format!("{:?}", self.scenario.model),
-                bounded: self.scenario.model.is_bounded(),
+                rewards: format!("{:?}", self.scenario.model()),
+                bounded: self.scenario.model().is_bounded(),
             }),
             learning: Some(self.learning_view()),
             timeline: self.timeline_view(),
@@ -417,14 +417,13 @@ impl<'s> Session<'s> {
                 check,
             })
             .collect();
-        let text = self.scenario.to_ron(&timeline, &expect);
-        // Only what loads back is saved: the scenario's rules apply.
-        let anything = sculpt_topo::WorkLimits {
-            max_bytes: u64::MAX,
-        };
-        Scenario::parse_uploaded_within(&text, "saved.ron", &anything)
+        // Only what loads back is saved: the scenario's rules apply, checked
+        // on the typed scenario (no text is parsed back).
+        let saved = self
+            .scenario
+            .with_timeline(&timeline, &expect)
             .map_err(|e| SessionError::NotSavable { cause: Box::new(e) })?;
-        Ok(text)
+        Ok(saved.to_ron(saved.timeline(), saved.expect()))
     }
 
     // ---- steps ----
@@ -485,7 +484,7 @@ impl<'s> Session<'s> {
 
     fn probabilities_learnt(&self) -> bool {
         matches!(
-            self.scenario.probabilities,
+            self.scenario.probabilities(),
             sculpt_scenario::ProbabilitySource::Learnt { .. }
         )
     }
@@ -536,7 +535,7 @@ impl<'s> Session<'s> {
         let Advice::Pair { state, target } = *advice else {
             return None;
         };
-        let k = self.scenario.graph.pair(state, target)?;
+        let k = self.scenario.graph().pair(state, target)?;
         let back = self.current.learner().greedy_path(target);
         let i = back.states.iter().position(|&x| x == state)?;
         let mut cycle = vec![state];
@@ -592,7 +591,7 @@ impl<'s> Session<'s> {
         match request {
             Recommendation::Pair { state, action } => {
                 let (s, t) = (self.state(state)?, self.state(action)?);
-                if self.scenario.graph.pair(s, t).is_none() {
+                if self.scenario.graph().pair(s, t).is_none() {
                     return Err(self.not_applicable(s, t));
                 }
                 Ok(Advice::Pair {
@@ -603,7 +602,7 @@ impl<'s> Session<'s> {
             Recommendation::State { state, from } => {
                 let s = self.state(state)?;
                 let f = from.as_deref().map(|f| self.state(f)).transpose()?;
-                if f.unwrap_or(self.scenario.task.start) == s {
+                if f.unwrap_or(self.scenario.task().start) == s {
                     return Err(SessionError::EmptyRecommendation {
                         state: state.clone(),
                     });
@@ -623,7 +622,7 @@ impl<'s> Session<'s> {
             to: self.name(t).to_string(),
             applicable: self
                 .scenario
-                .graph
+                .graph()
                 .targets(s)
                 .iter()
                 .map(|&x| self.name(StateId(x)).to_string())
@@ -658,7 +657,7 @@ impl<'s> Session<'s> {
     fn learning_view(&self) -> LearningView {
         let (phase, learner) = (&self.phase, self.current.learner());
         let name = |s: StateId| self.name(s).to_string();
-        let graph = &self.scenario.graph;
+        let graph = &self.scenario.graph();
         let states = (0..graph.states() as u32)
             .map(StateId)
             .map(|s| StateView {
@@ -695,18 +694,18 @@ impl<'s> Session<'s> {
             neutralised: self.neutralised(),
             curves: self
                 .curves
-                .views(&self.scenario.graph, &|s| self.name(s).to_string()),
+                .views(self.scenario.graph(), &|s| self.name(s).to_string()),
         }
     }
 
     /// Recommended pairs (positive bias) that are not their state's greedy
     /// action, and the loop each would close.
     fn neutralised(&self) -> Vec<NeutralisedView> {
-        if !self.scenario.model.is_bounded() {
+        if !self.scenario.model().is_bounded() {
             return Vec::new();
         }
         let learner = self.current.learner();
-        let graph = &self.scenario.graph;
+        let graph = &self.scenario.graph();
         let name = |s: StateId| self.name(s).to_string();
         (0..graph.pair_count())
             .map(|k| PairId(k as u32))
@@ -853,15 +852,15 @@ fn check_budgets(
         value: value as u64,
         expected: format!("at most {max} in a session"),
     };
-    if scenario.params.max_sweeps > limits.max_sweeps {
+    if scenario.params().max_sweeps > limits.max_sweeps {
         return Err(out(
             "learning.max_sweeps",
-            scenario.params.max_sweeps,
+            scenario.params().max_sweeps,
             limits.max_sweeps,
         ));
     }
     if opening == Opening::KeepTimeline {
-        let steps = &scenario.timeline;
+        let steps = scenario.timeline();
         if steps.len() > 8 * limits.max_steps {
             return Err(out("timeline steps", steps.len(), 8 * limits.max_steps));
         }

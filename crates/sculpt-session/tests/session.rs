@@ -317,7 +317,7 @@ fn a_draft_becomes_a_session() {
         "{e:?}"
     );
     assert!(e.to_string().contains("letters"), "{e}");
-    let e = d.scenario_ron("west", "west").unwrap_err();
+    let e = d.scenario("west", "west").unwrap_err();
     assert!(
         matches!(&e, SessionError::InvalidEdit(InvalidEdit::TargetIsStart(n)) if n == "west"),
         "{e:?}"
@@ -327,11 +327,18 @@ fn a_draft_becomes_a_session() {
         Draft::from_map_text("x", "..#\n.?.").unwrap_err(),
         SessionError::InvalidEdit(InvalidEdit::MapText(_))
     ));
-    let e = d.scenario_ron("west", "nowhere").unwrap_err();
+    let e = d.scenario("west", "nowhere").unwrap_err();
     assert_eq!(e.code().as_str(), "unknown_via_point");
-    let ron = d.scenario_ron("west", "east").unwrap();
-    let scenario =
-        Scenario::parse_uploaded(&ron, "lab.ron").unwrap_or_else(|e| panic!("{e}\n{ron}"));
+    let scenario = d.scenario("west", "east").unwrap();
+    // Built, not parsed: its file is the one it writes, which loads back
+    // to the same scenario.
+    let ron = scenario.to_ron(scenario.timeline(), scenario.expect());
+    let again = Scenario::parse_uploaded(&ron, "lab.ron").unwrap_or_else(|e| panic!("{e}\n{ron}"));
+    assert_eq!(again.to_ron(again.timeline(), again.expect()), ron);
+    assert_eq!(
+        again.world().via_point_count(),
+        scenario.world().via_point_count()
+    );
     let s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
     let r = route(&s);
     assert_eq!(r.first().unwrap(), "west");
@@ -546,8 +553,7 @@ fn a_ros_map_opens_as_a_draft_named_after_its_folder() {
     let (a, b) = (free[free.len() / 3], free[2 * free.len() / 3]);
     d.add_via_point("here", a).unwrap();
     d.add_via_point("there", b).unwrap();
-    let scenario =
-        Scenario::parse_uploaded(&d.scenario_ron("here", "there").unwrap(), "t.ron").unwrap();
+    let scenario = d.scenario("here", "there").unwrap();
     let s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
     assert_eq!(route(&s).first().map(String::as_str), Some("here"));
 }
@@ -560,7 +566,7 @@ fn paper_with(timeline: Vec<sculpt_scenario::Step>) -> Scenario {
 }
 
 fn pair_step(s: &Scenario, f: &str, t: &str) -> sculpt_scenario::Step {
-    let id = |n: &str| sculpt_advice::StateId(s.world.via_point_id(n).unwrap().0);
+    let id = |n: &str| sculpt_advice::StateId(s.world().via_point_id(n).unwrap().0);
     sculpt_scenario::Step::Advise(sculpt_advice::Advice::Pair {
         state: id(f),
         target: id(t),
@@ -645,7 +651,7 @@ fn a_scenarios_budgets_are_held_to_the_sessions_limits() {
     // Fresh, the timeline is not run: it opens.
     assert!(Session::open(&scenario, Opening::Fresh, &SessionLimits::default()).is_ok());
     let text = paper
-        .to_ron(&paper.timeline, &paper.expect)
+        .to_ron(paper.timeline(), paper.expect())
         .replace("max_sweeps: 100000", "max_sweeps: 100000000");
     let greedy = Scenario::parse_uploaded(&text, "budget.ron").unwrap();
     let e = Session::open(&greedy, Opening::Fresh, &SessionLimits::default()).unwrap_err();

@@ -44,6 +44,7 @@
 #![deny(missing_docs)]
 
 mod error;
+mod layout;
 mod limits;
 mod points;
 mod sim;
@@ -51,6 +52,7 @@ mod visibility;
 mod world;
 
 pub use crate::error::{ItemKind, TopoError};
+pub use crate::layout::{LaidOut, Layout, LayoutError};
 pub use crate::limits::{WorkEstimate, WorkLimits, estimate_work};
 pub use crate::points::{PointList, PointSpec};
 pub use crate::sim::{ExecutionModel, Outcome, Simulator};

@@ -322,7 +322,7 @@ impl World {
         World::build(*tiling, padded, via_points, features, config, limits)
     }
 
-    fn build(
+    pub(crate) fn build(
         tiling: Tiling,
         grid: Grid,
         via_specs: &[PointSpec],

@@ -34,9 +34,12 @@ pub(super) fn build_learning(
         },
     };
     params.validate().map_err(|e| match &e {
-        LearnError::InvalidParameter { name, .. } => {
-            places.invalid(&format!("learning.{name}"), e.to_string(), "")
-        }
+        LearnError::InvalidParameter { name, .. } => places.invalid(
+            &format!("learning.{name}"),
+            crate::error::Problem::OutOfRange,
+            e.to_string(),
+            "",
+        ),
         _ => places.learn(e),
     })?;
     let (execution, probabilities, model_path) = match &l.probabilities {
@@ -52,9 +55,12 @@ pub(super) fn build_learning(
         ),
     };
     execution.validate(world).map_err(|e| match &e {
-        TopoError::InvalidParameter { name, .. } => {
-            places.invalid(&format!("{model_path}.{name}"), e.to_string(), "")
-        }
+        TopoError::InvalidParameter { name, .. } => places.invalid(
+            &format!("{model_path}.{name}"),
+            crate::error::Problem::OutOfRange,
+            e.to_string(),
+            "",
+        ),
         _ => places.world(e),
     })?;
     Ok(Learnt {
@@ -102,6 +108,7 @@ fn learnt(
     if !(0.0..=1.0).contains(epsilon) {
         return Err(places.invalid(
             &at("epsilon"),
+            crate::error::Problem::OutOfRange,
             format!("epsilon = {epsilon}: expected a probability in [0, 1]"),
             "the chance of a random action in an exploration step",
         ));
@@ -109,6 +116,7 @@ fn learnt(
     if !(prior.0 >= 0.0 && prior.1 >= 0.0 && prior.0 + prior.1 > 0.0) {
         return Err(places.invalid(
             &at("prior"),
+            crate::error::Problem::OutOfRange,
             format!("prior {prior:?}: a Beta prior (a, b) needs a, b >= 0 and a + b > 0"),
             "(1.0, 1.0) is the uniform prior",
         ));
@@ -120,6 +128,7 @@ fn learnt(
         if value == 0 {
             return Err(places.invalid(
                 &at(key),
+                crate::error::Problem::OutOfRange,
                 format!("{key} = 0: expected an integer >= 1"),
                 "",
             ));
@@ -149,8 +158,13 @@ pub(super) fn build_rewards(
         RewardsDto::Unbounded { k } => RewardModel::Unbounded { k },
         RewardsDto::Potential { k } => RewardModel::Potential { k },
     };
-    model
-        .validate()
-        .map_err(|e| places.invalid("rewards.k", e.to_string(), ""))?;
+    model.validate().map_err(|e| {
+        places.invalid(
+            "rewards.k",
+            crate::error::Problem::OutOfRange,
+            e.to_string(),
+            "",
+        )
+    })?;
     Ok(model)
 }

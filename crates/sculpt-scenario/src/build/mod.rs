@@ -64,8 +64,17 @@ impl Names<'_> {
             .via_point_id(name)
             .map(|v| StateId(v.0))
             .map_err(|e| {
+                let known = self.world.via_points().iter().map(|v| v.name.as_str());
+                let problem = crate::error::Problem::UnknownName {
+                    kind: sculpt_topo::ItemKind::ViaPoint,
+                    name: name.to_string(),
+                    closest: sculpt_topo::closest_names(name, known)
+                        .into_iter()
+                        .map(String::from)
+                        .collect(),
+                };
                 self.places.invalid(
-                    path,
+                    path, problem,
                     e.to_string(),
                     "via-points are declared by the world's points file, via_points and auto_linkage",
                 )
@@ -75,6 +84,15 @@ impl Names<'_> {
     /// The name of state `s`.
     pub fn name(&self, s: StateId) -> &str {
         &self.world.via_points()[s.get()].name
+    }
+
+    /// The targets of the actions applicable at `s`, by name.
+    pub fn applicable_names(&self, s: StateId) -> Vec<String> {
+        self.graph
+            .targets(s)
+            .iter()
+            .map(|&t| self.name(StateId(t)).to_string())
+            .collect()
     }
 
     /// The actions applicable at `s`, as `a^x, a^y`.
@@ -104,6 +122,11 @@ impl Names<'_> {
         let (an, bn) = (self.name(a), self.name(b));
         Err(self.places.invalid(
             path,
+            crate::error::Problem::NotApplicable {
+                state: an.to_string(),
+                action: bn.to_string(),
+                applicable: self.applicable_names(a),
+            },
             format!("action a^{bn} is not applicable at via-point {an}: they share no map region"),
             format!("applicable at {an}: {}", self.applicable(a)),
         ))
@@ -122,6 +145,7 @@ pub(crate) fn finite(
     }
     Err(places.invalid(
         path,
+        crate::error::Problem::OutOfRange,
         format!("{what} = {value}: expected a finite number"),
         "NaN and inf are not allowed",
     ))

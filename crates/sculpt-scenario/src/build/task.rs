@@ -16,6 +16,7 @@ pub(super) fn build_task(t: &TaskDto, names: &Names<'_>) -> Result<(Task, Target
             if goal == start {
                 return Err(places.invalid(
                     "task.target.0",
+                    crate::error::Problem::Conflict,
                     format!(
                         "the target {n:?} is the start: the task would be over before it begins"
                     ),
@@ -26,8 +27,18 @@ pub(super) fn build_task(t: &TaskDto, names: &Names<'_>) -> Result<(Task, Target
         }
         TargetDto::Feature(n) => {
             let f = names.world.feature_id(n).map_err(|e| {
+                let known = names.world.features().iter().map(|f| f.name.as_str());
+                let problem = crate::error::Problem::UnknownName {
+                    kind: sculpt_topo::ItemKind::Feature,
+                    name: n.clone(),
+                    closest: sculpt_topo::closest_names(n, known)
+                        .into_iter()
+                        .map(String::from)
+                        .collect(),
+                };
                 places.invalid(
                     "task.target.0",
+                    problem,
                     e.to_string(),
                     "features are declared by the world's points file and features",
                 )
@@ -75,6 +86,7 @@ fn final_reward(t: &TaskDto, names: &Names<'_>) -> Result<(), ScenarioError> {
     if r <= 0.0 && !matches!(t.target, TargetDto::Nothing) {
         return Err(names.places.invalid(
             "task.final_reward",
+            crate::error::Problem::OutOfRange,
             format!("final_reward = {r}: a task that reaches a target needs a final reward > 0"),
             "the bounds that keep advice loop-free assume R > 0; the default is 1",
         ));

@@ -15,6 +15,7 @@ pub(super) fn build_timeline(
     if dto.timeline.is_empty() {
         return Err(places.invalid(
             "timeline",
+            crate::error::Problem::Missing,
             "the timeline is empty: nothing would be learnt or checked",
             "add at least one labelled step, e.g. timeline: [Converge(\"final\")]",
         ));
@@ -29,6 +30,7 @@ pub(super) fn build_timeline(
                 if *probabilities == ProbabilitySource::Known {
                     return Err(places.invalid(
                         &at,
+                        crate::error::Problem::Conflict,
                         "Explore needs P learnt, but the scenario states P",
                         "use learning: Learning(probabilities: Learnt(model: ...)), or Converge",
                     ));
@@ -43,6 +45,7 @@ pub(super) fn build_timeline(
     if matches!(dto.task.target, TargetDto::Feature(_)) && !explores {
         return Err(places.invalid(
             "task.target",
+            crate::error::Problem::Conflict,
             "a feature target is found by exploration, but the timeline has no Explore step",
             "add Explore(EPISODES, \"label\") to the timeline",
         ));
@@ -88,6 +91,7 @@ fn check_labels(dto: &ScenarioDto, names: &Names<'_>) -> Result<(), ScenarioErro
         if let Some((_, first)) = labels[..i].iter().find(|(l, _)| l == label) {
             return Err(names.places.invalid(
                 path,
+                crate::error::Problem::Duplicate,
                 format!("phase label {label:?} is used twice"),
                 format!(
                     "the first is at {}; give each Converge/Explore step its own label",
@@ -111,6 +115,9 @@ pub(super) fn build_expectations(
         if !labels.contains(&phase.as_str()) {
             return Err(names.places.invalid(
                 &format!("{at}.0"),
+                crate::error::Problem::UnknownPhase {
+                    phase: phase.clone(),
+                },
                 format!("no phase {phase:?} in the timeline"),
                 format!(
                     "the phases are the labels of Converge and Explore steps: {}",
@@ -150,6 +157,7 @@ fn check(
         CheckDto::ReachesTarget if matches!(dto.task.target, TargetDto::Nothing) => {
             return Err(places.invalid(
                 at,
+                crate::error::Problem::Conflict,
                 "ReachesTarget, but the task has no target",
                 "use Loops or GreedyPath for a patrol task",
             ));
@@ -162,6 +170,7 @@ fn check(
             if *probabilities != ProbabilitySource::Known {
                 return Err(places.invalid(
                     at,
+                    crate::error::Problem::Conflict,
                     "SpeedupAtLeast measures sweeps with P known, but the scenario learns P",
                     "use learning: Learning(probabilities: Known(...))",
                 ));

@@ -5,13 +5,12 @@ use std::path::{Path, PathBuf};
 
 use sculpt_grid::{Grid, LoadOptions, Tiling, UnknownAs, load_map};
 use sculpt_topo::{
-    ItemKind, PointList, PointSpec, TopoError, WorkLimits, World, WorldConfig,
-    auto_linkage_avoiding,
+    ItemKind, Layout, PointList, PointSpec, TopoError, WorkLimits, World, WorldConfig,
 };
 
 use crate::ScenarioError;
 use crate::dto::{PointDto, WorldDto};
-use crate::error::{Location, Places, normalise};
+use crate::error::{Location, Places, Problem, normalise};
 
 /// The largest map side a scenario may ask for: one harmonic factorization
 /// per map, so maps far larger than the paper's 50×50 are slow and memory
@@ -121,6 +120,7 @@ fn maps_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErro
     let first = grids.first().ok_or_else(|| {
         places.invalid(
             "world.maps",
+            Problem::Missing,
             "no map files",
             "list the maps row-major, one per layout position",
         )
@@ -129,6 +129,7 @@ fn maps_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErro
     let layout_error = |message: String| {
         places.invalid(
             "world.layout",
+            Problem::OutOfRange,
             message,
             "layout is (maps down, maps across)",
         )
@@ -225,7 +226,12 @@ fn grid_world(dto: &WorldDto, places: &Places<'_>) -> Result<World, ScenarioErro
 fn grid_of_rows(places: &Places<'_>, rows: &[String]) -> Result<Grid, ScenarioError> {
     let hint = "a row is one character per cell: '#' an obstacle, '.' free";
     let Some(first) = rows.first() else {
-        return Err(places.invalid("world.rows", "no rows: the grid is empty", hint));
+        return Err(places.invalid(
+            "world.rows",
+            Problem::Missing,
+            "no rows: the grid is empty",
+            hint,
+        ));
     };
     let width = first.chars().count();
     for (i, row) in rows.iter().enumerate() {
@@ -233,17 +239,19 @@ fn grid_of_rows(places: &Places<'_>, rows: &[String]) -> Result<Grid, ScenarioEr
         if let Some((j, c)) = row.chars().enumerate().find(|&(_, c)| c != '#' && c != '.') {
             return Err(places.invalid(
                 &at,
+                Problem::BadGrid,
                 format!("row {i} has {c:?} at column {}: expected '#' or '.'", j + 1),
                 hint,
             ));
         }
         let found = row.chars().count();
         if found == 0 {
-            return Err(places.invalid(&at, format!("row {i} is empty"), hint));
+            return Err(places.invalid(&at, Problem::BadGrid, format!("row {i} is empty"), hint));
         }
         if found != width {
             return Err(places.invalid(
                 &at,
+                Problem::BadGrid,
                 format!("row {i} has {found} cells, but row 0 has {width}: every row has as many"),
                 hint,
             ));
@@ -276,6 +284,7 @@ impl Splitting {
             if !(1..=MAX_MAP_SIDE).contains(&value) {
                 return Err(places.invalid(
                     "world.map_size",
+                    Problem::OutOfRange,
                     format!("map_size {map_size:?}: {side} must be 1 to {MAX_MAP_SIDE} cells"),
                     "map_size is (rows, columns) of each map; the paper's maps are (50, 50)",
                 ));
@@ -285,33 +294,34 @@ impl Splitting {
     }
 
     /// `grid` split into maps of `map_size` (padded with obstacles at the
-    /// bottom and right), the declared points then the linkage points.
+    /// bottom and right), the declared points then the linkage points:
+    /// [`World::lay_out`], the routine an advisor's drafts use too.
     fn world(
         &self,
         places: &Places<'_>,
         grid: &Grid,
         mut declared: Declared,
     ) -> Result<World, ScenarioError> {
-        let (rows, cols) = self.map_size;
-        let tiling = Tiling::covering(grid.rows(), grid.cols(), rows, cols)
-            .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
-        if self.auto_linkage {
-            let padded = tiling
-                .pad(grid)
-                .map_err(|e| places.caused("world.map_size", "the map cannot be split", e))?;
-            let taken: Vec<sculpt_grid::Cell> =
-                declared.list.via_points.iter().map(|p| p.cell).collect();
-            for spec in auto_linkage_avoiding(&padded, &tiling, &taken) {
-                declared.push(ItemKind::ViaPoint, spec, Origin::Linkage);
-            }
-        }
-        let config = WorldConfig {
-            sensing_radius: self.sensing_radius,
+        let layout = Layout {
+            map_size: self.map_size,
+            auto_linkage: self.auto_linkage,
+            config: WorldConfig {
+                sensing_radius: self.sensing_radius,
+            },
+            limits: limits(places, self.max_memory_gb)?,
         };
         let (vias, feats) = (&declared.list.via_points, &declared.list.features);
-        let limits = limits(places, self.max_memory_gb)?;
-        World::split_within(&tiling, grid, vias, feats, &config, &limits)
-            .map_err(|e| world_error(places, &declared, e))
+        let failed = match World::lay_out(grid, vias, feats, &layout) {
+            Ok(laid) => return Ok(laid.world),
+            Err(failed) => *failed,
+        };
+        if let TopoError::Grid(e) = failed.error {
+            return Err(places.caused("world.map_size", "the map cannot be split", e));
+        }
+        for spec in failed.linkage {
+            declared.push(ItemKind::ViaPoint, spec, Origin::Linkage);
+        }
+        Err(world_error(places, &declared, failed.error))
     }
 }
 
@@ -327,7 +337,7 @@ fn limits(places: &Places<'_>, max_memory_gb: Option<f64>) -> Result<WorkLimits,
         Some(gb) if ceiling.is_some_and(|c| gb * 1e9 > 1.01 * c.max_bytes as f64) => {
             let top = default.max_bytes as f64 / 1e9;
             Err(places.invalid(
-                "world.max_memory_gb",
+                "world.max_memory_gb", Problem::Conflict,
                 format!(
                     "max_memory_gb = {gb}: an uploaded scenario cannot raise the work limit above the server's {top:.1} GB"
                 ),
@@ -339,6 +349,7 @@ fn limits(places: &Places<'_>, max_memory_gb: Option<f64>) -> Result<WorkLimits,
         }),
         Some(gb) => Err(places.invalid(
             "world.max_memory_gb",
+            Problem::OutOfRange,
             format!("max_memory_gb = {gb}: expected a finite number of gigabytes > 0"),
             "the default is 8.6 (8 GiB); the estimate is printed when a world is refused",
         )),
@@ -386,6 +397,7 @@ fn refuse_if_uploaded(places: &Places<'_>, path: &str) -> Result<(), ScenarioErr
     }
     Err(places.invalid(
         path,
+        Problem::NamesAFile,
         "an uploaded scenario cannot name files: the advisor never reads a path given by a client",
         "embed the map as world: Grid(rows: [...], ...) — the advisor's Save writes such scenarios",
     ))
@@ -436,6 +448,7 @@ fn read_points_file(
                 line,
                 column: 1,
             },
+            problem: Box::new(Problem::Load),
             message,
             hint: "each line is `via NAME ROW COL` or `feature NAME ROW COL`; `#` starts a comment"
                 .into(),
@@ -482,9 +495,16 @@ fn place(places: &Places<'_>, d: &Decl) -> Location {
     }
 }
 
-fn at(places: &Places<'_>, d: Option<&Decl>, message: String, hint: String) -> ScenarioError {
+fn at(
+    places: &Places<'_>,
+    d: Option<&Decl>,
+    problem: Problem,
+    message: String,
+    hint: String,
+) -> ScenarioError {
     ScenarioError::Invalid {
         location: d.map_or_else(|| places.location("world"), |d| place(places, d)),
+        problem: Box::new(problem),
         message,
         hint,
         source: None,
@@ -496,7 +516,7 @@ fn world_error(places: &Places<'_>, declared: &Declared, e: TopoError) -> Scenar
     let message = e.to_string();
     match &e {
         TopoError::TooLarge { .. } => places.invalid(
-            "world",
+            "world", Problem::TooLarge,
             message,
             "use larger maps or fewer via-points, or raise world.max_memory_gb if the machine has the memory",
         ),
@@ -506,11 +526,12 @@ fn world_error(places: &Places<'_>, declared: &Declared, e: TopoError) -> Scenar
             let hint = first.map_or_else(String::new, |f| {
                 format!("the first {name:?} is declared at {}", place(places, f))
             });
-            at(places, second.or(first), message, hint)
+            at(places, second.or(first), Problem::Duplicate, message, hint)
         }
         TopoError::InvalidName { kind, name } => at(
             places,
             declared.of(*kind, name).next(),
+            Problem::BadPoint,
             message,
             "a name is ASCII letters, digits, '_' and '-', with no spaces".into(),
         ),
@@ -522,7 +543,7 @@ fn world_error(places: &Places<'_>, declared: &Declared, e: TopoError) -> Scenar
                 .of(*kind, name)
                 .find(|d| d.cell == (cell.row, cell.col));
             let hint = "cells are (row, col) in the whole world, (0, 0) at the top left";
-            at(places, d, message, hint.into())
+            at(places, d, Problem::BadPoint, message, hint.into())
         }
         TopoError::SharedCell { first, second, .. } => {
             let mut both: Vec<&Decl> = declared.of(ItemKind::ViaPoint, first).collect();
@@ -534,18 +555,18 @@ fn world_error(places: &Places<'_>, declared: &Declared, e: TopoError) -> Scenar
             let hint = earlier.map_or_else(String::new, |d| {
                 format!("{:?} is declared at {}", d.name, place(places, d))
             });
-            at(places, later.copied(), message, hint)
+            at(places, later.copied(), Problem::Duplicate, message, hint)
         }
         TopoError::MapCount { expected, .. } => places.invalid(
-            "world.maps",
+            "world.maps", Problem::OutOfRange,
             message,
             format!("list {expected} map files, row-major, one per layout position"),
         ),
         TopoError::MapSize { map, .. } => {
-            places.invalid(&format!("world.maps[{map}]"), message, "")
+            places.invalid(&format!("world.maps[{map}]"), Problem::BadGrid, message, "")
         }
         TopoError::InvalidParameter { name, .. } => {
-            places.invalid(&format!("world.{name}"), message, "")
+            places.invalid(&format!("world.{name}"), Problem::OutOfRange, message, "")
         }
         TopoError::Grid(_) => places.caused("world", "the maps cannot be laid out", e),
         _ => places.world(e),
