@@ -21,9 +21,44 @@ use crate::error::ApiError;
 use crate::parse;
 use crate::server::Shared;
 
-const INDEX_HTML: &str = include_str!("../page/index.html");
-const ADVISOR_JS: &str = include_str!("../page/advisor.js");
-const ADVISOR_CSS: &str = include_str!("../page/advisor.css");
+const JS: &str = "text/javascript; charset=utf-8";
+
+/// The page, embedded: every file of `page/` with its path and its type
+/// (the modules are ES modules that `main.js` imports; no build step).
+const ASSETS: &[(&str, &str, &str)] = &[
+    (
+        "/",
+        include_str!("../page/index.html"),
+        "text/html; charset=utf-8",
+    ),
+    (
+        "/advisor.css",
+        include_str!("../page/advisor.css"),
+        "text/css; charset=utf-8",
+    ),
+    ("/main.js", include_str!("../page/main.js"), JS),
+    ("/api.js", include_str!("../page/api.js"), JS),
+    ("/state.js", include_str!("../page/state.js"), JS),
+    ("/dom.js", include_str!("../page/dom.js"), JS),
+    ("/snapshots.js", include_str!("../page/snapshots.js"), JS),
+    ("/commands.js", include_str!("../page/commands.js"), JS),
+    ("/viewport.js", include_str!("../page/viewport.js"), JS),
+    ("/map.js", include_str!("../page/map.js"), JS),
+    ("/labels.js", include_str!("../page/labels.js"), JS),
+    ("/gestures.js", include_str!("../page/gestures.js"), JS),
+    (
+        "/route-summary.js",
+        include_str!("../page/route-summary.js"),
+        JS,
+    ),
+    ("/inspector.js", include_str!("../page/inspector.js"), JS),
+    ("/timeline.js", include_str!("../page/timeline.js"), JS),
+    ("/curves.js", include_str!("../page/curves.js"), JS),
+    ("/explore.js", include_str!("../page/explore.js"), JS),
+    ("/drafts.js", include_str!("../page/drafts.js"), JS),
+    ("/header.js", include_str!("../page/header.js"), JS),
+    ("/messages.js", include_str!("../page/messages.js"), JS),
+];
 
 /// What the page may load: itself only (no CDN); inline styles for the
 /// SVG figures.
@@ -36,20 +71,12 @@ type IdPath = Result<Path<String>, PathRejection>;
 /// The router of the whole API, guarded.
 pub(crate) fn router(shared: Arc<Shared>) -> Router {
     let session = "/api/sessions/{id}";
-    Router::new()
-        .route(
-            "/",
-            get(|| async { asset(INDEX_HTML, "text/html; charset=utf-8") }),
-        )
-        .route(
-            "/advisor.js",
-            get(|| async { asset(ADVISOR_JS, "text/javascript; charset=utf-8") }),
-        )
-        .route(
-            "/advisor.css",
-            get(|| async { asset(ADVISOR_CSS, "text/css; charset=utf-8") }),
-        )
-        .route("/api/sessions", get(list).post(create))
+    let page = ASSETS
+        .iter()
+        .fold(Router::new(), |router, &(path, text, kind)| {
+            router.route(path, get(move || async move { asset(text, kind) }))
+        });
+    page.route("/api/sessions", get(list).post(create))
         .route(session, get(snapshot))
         .route(&format!("{session}/advice"), on_post(advice))
         .route(&format!("{session}/undo"), on_post(|_| Ok(Op::Undo)))
@@ -376,7 +403,45 @@ async fn events(
 
 #[cfg(test)]
 mod tests {
-    use super::file_name;
+    use super::{ASSETS, file_name};
+
+    /// Every file of `page/` is served, under its own name (`index.html` as
+    /// `/`), and nothing else.
+    #[test]
+    fn every_page_file_is_embedded() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("page");
+        let mut files: Vec<String> = std::fs::read_dir(&dir)
+            .expect("page/")
+            .map(|e| {
+                e.expect("an entry")
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .map(|name| {
+                if name == "index.html" {
+                    "/".to_string()
+                } else {
+                    format!("/{name}")
+                }
+            })
+            .collect();
+        let mut served: Vec<String> = ASSETS.iter().map(|(p, _, _)| p.to_string()).collect();
+        files.sort();
+        served.sort();
+        assert_eq!(files, served);
+        for (path, text, kind) in ASSETS {
+            let name = if *path == "/" {
+                "index.html"
+            } else {
+                &path[1..]
+            };
+            let on_disk = std::fs::read_to_string(dir.join(name)).expect("the file");
+            assert_eq!(*text, on_disk, "{path}");
+            let js = path.ends_with(".js");
+            assert_eq!(kind.starts_with("text/javascript"), js, "{path}: {kind}");
+        }
+    }
 
     #[test]
     fn file_names_are_safe() {

@@ -15,12 +15,7 @@ const ROUTE_C: [&str; 5] = ["start", "west-office", "hall-n", "hall-e", "target"
 fn the_page_and_its_assets_are_served() {
     let server = support::server();
     let client = Client::new(&server);
-    for (path, kind) in [
-        ("/", "text/html"),
-        ("/?session=abc", "text/html"),
-        ("/advisor.js", "text/javascript"),
-        ("/advisor.css", "text/css"),
-    ] {
+    let check = |path: &str, kind: &str| {
         let response = client.get(path);
         assert_eq!(response.status, 200, "{path}");
         assert!(
@@ -28,14 +23,46 @@ fn the_page_and_its_assets_are_served() {
                 .header("content-type")
                 .unwrap_or("")
                 .starts_with(kind),
-            "{path}"
+            "{path}: {:?}",
+            response.header("content-type")
         );
         assert!(
             response.header("content-security-policy").is_some(),
             "{path}"
         );
         assert_eq!(response.header("x-content-type-options"), Some("nosniff"));
+        response.text()
+    };
+    check("/?session=abc", "text/html");
+    let index = check("/", "text/html");
+    assert!(index.contains(r#"<script type="module" src="/main.js"></script>"#));
+    assert!(index.contains(r#"href="/advisor.css""#));
+    check("/advisor.css", "text/css");
+
+    // The modules, followed from main.js through their imports: every one is
+    // served as JavaScript by the server itself (nothing from elsewhere).
+    let mut seen = vec!["/main.js".to_string()];
+    let mut next = 0;
+    while next < seen.len() {
+        let path = seen[next].clone();
+        next += 1;
+        let text = check(&path, "text/javascript");
+        for line in text.lines().filter(|l| l.starts_with("import ")) {
+            let target = line
+                .rsplit_once(" from '")
+                .and_then(|(_, rest)| rest.strip_suffix("';"))
+                .unwrap_or_else(|| panic!("{path}: an import of a local module: {line}"));
+            let target = target
+                .strip_prefix("./")
+                .unwrap_or_else(|| panic!("{path}: imports {target}, not a module of the page"));
+            let target = format!("/{target}");
+            if !seen.contains(&target) {
+                seen.push(target);
+            }
+        }
     }
+    assert!(seen.len() >= 10, "the page's modules: {seen:?}");
+    assert_eq!(client.get("/advisor.js").status, 404);
 }
 
 /// The paper's Figure 4 through the API: advice 1, advice 2, undo, redo,

@@ -9,9 +9,15 @@
 //! on screen) and a refusal; every click→redraw latency is at most 100 ms.
 //! `thousand_via_points` loads a generated world of over a thousand
 //! via-points through the page's file input and gives one click and one
-//! drag, each within 1000 ms. Screenshots go to `target/advisor-screenshots/`
-//! (the paper's route (c), with the inspector on hall-w, also to
-//! `docs/advisor.png`).
+//! drag, each within 1000 ms, and a hovered via-point's name.
+//! `turtlebot3_map_view_and_labels` opens the real TurtleBot3 map as
+//! `cargo xtask advise map.yaml` does: the view starts on the known region,
+//! no two visible labels overlap (a hidden one shows on hover), the wheel,
+//! a drag on empty space, the keys and Reset view zoom and pan, a click on
+//! a free cell adds a via-point, and a drag between via-points still
+//! recommends the pair. Screenshots go to
+//! `target/advisor-screenshots/` (the paper's route (c), with the inspector
+//! on hall-w, also to `docs/advisor.png`).
 //!
 //! Without `/usr/bin/chromium` and `/usr/bin/chromedriver` (or the paths in
 //! `SCULPT_CHROMIUM`, `SCULPT_CHROMEDRIVER`) the tests print a skip line and
@@ -441,5 +447,429 @@ fn thousand_via_points() {
     browser
         .screenshot(&shots.join("thousand.png"))
         .expect("screenshot");
+
+    // Too crowded to name every via-point: a hovered one is named, on top.
+    browser.hover(&circle(&browser, off)).expect("hover");
+    browser
+        .wait_for(
+            &format!("the label of {off} on hover"),
+            &format!(
+                "const t = document.querySelector('#via-point-labels [data-label-for=\"{off}\"]');
+                 return t && t.classList.contains('raised') && t === t.parentNode.lastElementChild
+                   && t.getBoundingClientRect().width > 0 ? true : null;"
+            ),
+            Duration::from_secs(10),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
     latencies.check("thousand via-points", LARGE_LIMIT_MS);
+}
+
+/// A rectangle of the page, in CSS pixels.
+#[derive(Clone, Copy, Debug)]
+struct Rect {
+    l: f64,
+    t: f64,
+    r: f64,
+    b: f64,
+}
+
+impl Rect {
+    fn of(v: &Value) -> Rect {
+        let n = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k} in {v}"));
+        Rect {
+            l: n("l"),
+            t: n("t"),
+            r: n("r"),
+            b: n("b"),
+        }
+    }
+
+    /// Whether the two overlap by more than half a pixel both ways.
+    fn overlaps(&self, o: &Rect) -> bool {
+        let tol = 0.5;
+        self.l < o.r - tol && o.l < self.r - tol && self.t < o.b - tol && o.t < self.b - tol
+    }
+
+    fn centre(&self) -> (f64, f64) {
+        ((self.l + self.r) / 2.0, (self.t + self.b) / 2.0)
+    }
+}
+
+/// A via-point's label as drawn: its box, and whether it is hidden, raised
+/// and on top of the others.
+#[derive(Debug)]
+struct Label {
+    name: String,
+    rect: Rect,
+    hidden: bool,
+    raised: bool,
+    on_top: bool,
+}
+
+fn labels(browser: &Browser) -> Vec<Label> {
+    let v = browser
+        .script(
+            "return [...document.querySelectorAll('#via-point-labels [data-label-for]')].map((t) => {
+               const r = t.getBoundingClientRect(); const cs = getComputedStyle(t);
+               return { name: t.dataset.labelFor, l: r.left, t: r.top, r: r.right, b: r.bottom,
+                        hidden: cs.visibility !== 'visible' || cs.display === 'none' || r.width === 0,
+                        raised: t.classList.contains('raised'), top: t === t.parentNode.lastElementChild };
+             });",
+            vec![],
+        )
+        .expect("the labels");
+    v.as_array()
+        .expect("a list")
+        .iter()
+        .map(|l| Label {
+            name: l["name"].as_str().expect("a name").to_string(),
+            rect: Rect::of(l),
+            hidden: l["hidden"].as_bool().expect("hidden"),
+            raised: l["raised"].as_bool().expect("raised"),
+            on_top: l["top"].as_bool().expect("top"),
+        })
+        .collect()
+}
+
+/// Asserts that no two visible labels overlap; the visible and hidden counts.
+fn assert_disjoint(labels: &[Label], when: &str) -> (usize, usize) {
+    let visible: Vec<&Label> = labels.iter().filter(|l| !l.hidden).collect();
+    for (i, a) in visible.iter().enumerate() {
+        for b in &visible[i + 1..] {
+            assert!(
+                !a.rect.overlaps(&b.rect),
+                "{when}: the labels of {} {:?} and {} {:?} overlap",
+                a.name,
+                a.rect,
+                b.name,
+                b.rect
+            );
+        }
+    }
+    (visible.len(), labels.len() - visible.len())
+}
+
+/// The map's viewBox as (x, y, w, h).
+fn view_box(browser: &Browser) -> (f64, f64, f64, f64) {
+    let v = browser
+        .script(
+            "return document.querySelector('#map').getAttribute('viewBox');",
+            vec![],
+        )
+        .expect("the viewBox");
+    let n: Vec<f64> = v
+        .as_str()
+        .expect("a viewBox")
+        .split_whitespace()
+        .map(|x| x.parse().expect("a number"))
+        .collect();
+    (n[0], n[1], n[2], n[3])
+}
+
+/// An element's box on the page.
+fn rect_of(browser: &Browser, css: &str) -> Rect {
+    let v = browser
+        .script(
+            "const r = document.querySelector(arguments[0]).getBoundingClientRect();
+             return { l: r.left, t: r.top, r: r.right, b: r.bottom };",
+            vec![Value::from(css)],
+        )
+        .unwrap_or_else(|e| panic!("{css}: {e}"));
+    Rect::of(&v)
+}
+
+/// The real TurtleBot3 map, opened as `cargo xtask advise map.yaml` opens
+/// it (a draft with 13 linkage via-points): the view starts on the known
+/// region, the labels are disjoint (hidden ones shown on hover), the wheel
+/// zooms about the pointer, a drag on empty space pans, the keys zoom and
+/// pan, Reset view comes back; zoomed in, a click on a free cell adds a
+/// via-point and keeps the view; once the task is set, a drag between
+/// via-points still recommends the pair.
+#[test]
+fn turtlebot3_map_view_and_labels() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let Some((browser, server)) = start_browser() else {
+        return;
+    };
+    let shots = screenshots();
+    let short = Duration::from_secs(10);
+    let id = server
+        .open_file(&repository().join("scenarios/maps/turtlebot3_world/map.yaml"))
+        .expect("the map opens as a draft");
+    browser.goto(&server.session_url(&id)).expect("the page");
+    wait_route(&browser, None, -1, false, Duration::from_secs(30));
+    let snapshot = get_json(&server, &format!("/api/sessions/{id}"));
+    assert!(snapshot["task"].is_null(), "a draft");
+    let world = &snapshot["world"];
+    let (rows, cols) = (
+        world["rows"].as_f64().expect("rows"),
+        world["cols"].as_f64().expect("cols"),
+    );
+    let points = world["via_points"].as_array().expect("via-points");
+    assert!(points.len() >= 10, "{} via-points", points.len());
+
+    // The view starts on the known region: it holds every free cell and
+    // every via-point, and is a small part of the whole map.
+    let grid: Vec<&str> = world["grid"]
+        .as_array()
+        .expect("grid")
+        .iter()
+        .map(|r| r.as_str().expect("a row"))
+        .collect();
+    let free_rows: Vec<usize> = (0..grid.len()).filter(|&r| grid[r].contains('.')).collect();
+    let (top, bottom) = (free_rows[0] as f64, *free_rows.last().unwrap() as f64 + 1.0);
+    let left = grid.iter().filter_map(|r| r.find('.')).min().unwrap() as f64;
+    let right = grid.iter().filter_map(|r| r.rfind('.')).max().unwrap() as f64 + 1.0;
+    let home = view_box(&browser);
+    let (x, y, w, h) = home;
+    assert!(
+        x <= left && y <= top && x + w >= right && y + h >= bottom,
+        "the view {home:?} holds the free cells (rows {top}..{bottom}, columns {left}..{right})"
+    );
+    assert!(
+        w * h <= 0.25 * rows * cols,
+        "the view {home:?} is cropped to the known region of the {rows}×{cols} map"
+    );
+    let frame = rect_of(&browser, "#map");
+    for p in points {
+        let name = p["name"].as_str().expect("a name");
+        let c = rect_of(&browser, &format!("[data-via-point=\"{name}\"]"));
+        assert!(
+            c.l >= frame.l && c.r <= frame.r && c.t >= frame.t && c.b <= frame.b,
+            "{name} {c:?} is in view {frame:?}"
+        );
+    }
+
+    // Every visible label is clear of every other.
+    let initial = labels(&browser);
+    assert_eq!(initial.len(), points.len(), "a label per via-point");
+    let (visible, hidden) = assert_disjoint(&initial, "the initial view");
+    say(&format!(
+        "turtlebot3: {} via-points, view {w:.0}×{h:.0} of {cols}×{rows} cells; labels: {visible} shown, {hidden} hidden",
+        points.len()
+    ));
+    assert!(
+        visible * 2 >= initial.len(),
+        "most labels are shown at the initial view: {visible} of {}",
+        initial.len()
+    );
+    browser
+        .screenshot(&shots.join("turtlebot3.png"))
+        .expect("screenshot");
+
+    // Zooming out (the - key): the labels stay disjoint, more of them are
+    // hidden; a hidden one shows, raised on top, when its via-point is hovered.
+    let mut shown = initial;
+    for step in 0..12 {
+        if shown.iter().any(|l| l.hidden) {
+            break;
+        }
+        browser.press("-").expect("-");
+        shown = labels(&browser);
+        assert_disjoint(&shown, &format!("after {} presses of -", step + 1));
+    }
+    let zoomed_out = view_box(&browser);
+    assert!(
+        zoomed_out.2 > w,
+        "- zooms out: {zoomed_out:?} from {home:?}"
+    );
+    let hidden = shown
+        .iter()
+        .find(|l| l.hidden)
+        .expect("a label hidden when zoomed out")
+        .name
+        .clone();
+    browser.hover(&circle(&browser, &hidden)).expect("hover");
+    let raised = labels(&browser);
+    let label = raised.iter().find(|l| l.name == hidden).expect("the label");
+    assert!(
+        !label.hidden && label.raised && label.on_top,
+        "hovering {hidden} shows its label on top: {label:?}"
+    );
+    say(&format!(
+        "turtlebot3: zoomed out to {:.0}×{:.0}: {} labels hidden; {hidden}'s shows on hover",
+        zoomed_out.2,
+        zoomed_out.3,
+        shown.iter().filter(|l| l.hidden).count()
+    ));
+
+    // Reset view: back to the known region.
+    browser
+        .click(&browser.find("#reset-view").expect("#reset-view"))
+        .expect("reset");
+    let reset = view_box(&browser);
+    assert!(
+        (reset.0 - x).abs() < 1e-6 && (reset.2 - w).abs() < 1e-6,
+        "reset: {reset:?}, the initial view {home:?}"
+    );
+
+    // The wheel zooms about the pointer: the via-point under it stays put.
+    let anchor = points[points.len() / 2]["name"].as_str().expect("a name");
+    let css = format!("[data-via-point=\"{anchor}\"]");
+    let before = rect_of(&browser, &css).centre();
+    browser
+        .wheel(&circle(&browser, anchor), (0, 0), -300)
+        .expect("wheel");
+    let zoomed = browser
+        .wait_for(
+            "the wheel's zoom",
+            &format!(
+                "const b = document.querySelector('#map').getAttribute('viewBox').split(' ').map(Number);
+                 return b[2] < {w} - 1e-6 ? b : null;"
+            ),
+            short,
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    let after = rect_of(&browser, &css).centre();
+    assert!(
+        (after.0 - before.0).abs() < 1.5 && (after.1 - before.1).abs() < 1.5,
+        "{anchor} stays under the pointer: {before:?} → {after:?}"
+    );
+    assert_disjoint(&labels(&browser), "zoomed in by the wheel");
+    say(&format!(
+        "turtlebot3: the wheel zoomed to {zoomed}, {anchor} stayed at ({:.1}, {:.1})",
+        after.0, after.1
+    ));
+
+    // A drag on empty space pans: the world follows the pointer.
+    let (bx, by, bw, _) = view_box(&browser);
+    let scale = bw / (frame.r - frame.l);
+    let map_el = browser.find("#map").expect("#map");
+    let empty = browser
+        .script(
+            "const r = document.querySelector('#map').getBoundingClientRect();
+             for (let fy = 0.2; fy < 0.9; fy += 0.05) for (let fx = 0.2; fx < 0.9; fx += 0.05) {
+               const x = r.left + fx * r.width, y = r.top + fy * r.height;
+               const ok = (px, py) => { const e = document.elementFromPoint(px, py);
+                 return e && e.closest('#map') && !e.closest('[data-via-point], .view-controls'); };
+               if (ok(x, y) && ok(x + 120, y + 60))
+                 return [Math.round(x - (r.left + r.width / 2)), Math.round(y - (r.top + r.height / 2))];
+             }
+             return null;",
+            vec![],
+        )
+        .expect("an empty spot");
+    let at = (empty[0].as_i64().expect("x"), empty[1].as_i64().expect("y"));
+    browser.drag_by(&map_el, at, (120, 60)).expect("pan");
+    let (px, py, _, _) = view_box(&browser);
+    assert!(
+        (bx - px - 120.0 * scale).abs() < 4.0 * scale
+            && (by - py - 60.0 * scale).abs() < 4.0 * scale,
+        "a drag of (120, 60) px pans by ({:.2}, {:.2}) cells: from ({bx:.2}, {by:.2}) to ({px:.2}, {py:.2})",
+        120.0 * scale,
+        60.0 * scale
+    );
+    browser
+        .wait_for(
+            "no refusal and still a draft after the pan",
+            "const m = document.querySelector('#message'); return m.hidden ? true : null;",
+            short,
+        )
+        .unwrap_or_else(|e| panic!("a pan is not a click: {e}"));
+
+    // The keys: an arrow pans, + zooms in, 0 resets.
+    browser.press(webdriver::ARROW_RIGHT).expect("→");
+    let (kx, _, _, _) = view_box(&browser);
+    assert!(kx > px, "→ pans east: {px} → {kx}");
+    browser.press(webdriver::ARROW_DOWN).expect("↓");
+    browser.press("+").expect("+");
+    let plus = view_box(&browser);
+    assert!(plus.2 < bw, "+ zooms in: {bw} → {}", plus.2);
+    browser.press("0").expect("0");
+    assert!((view_box(&browser).2 - w).abs() < 1e-6, "0 resets the view");
+
+    // Zoomed in, a click on a free cell still adds a via-point (the name is
+    // asked for), and the view stays where it was.
+    browser.press("+").expect("+");
+    let before_click = view_box(&browser);
+    let free = browser
+        .script(
+            "const r = document.querySelector('#map').getBoundingClientRect();
+             for (let fy = 0.3; fy < 0.8; fy += 0.04) for (let fx = 0.3; fx < 0.8; fx += 0.04) {
+               const x = r.left + fx * r.width, y = r.top + fy * r.height;
+               const e = document.elementFromPoint(x, y);
+               if (e && e.classList.contains('free'))
+                 return [Math.round(x - (r.left + r.width / 2)), Math.round(y - (r.top + r.height / 2))];
+             }
+             return null;",
+            vec![],
+        )
+        .expect("a free cell");
+    let (fx, fy) = (free[0].as_i64().expect("x"), free[1].as_i64().expect("y"));
+    browser
+        .click_at(&map_el, fx, fy)
+        .expect("click a free cell");
+    browser
+        .answer_prompt("added")
+        .expect("the via-point's name");
+    let added = browser
+        .wait_for(
+            "the new via-point",
+            "return document.querySelector('[data-via-point=\"added\"]') ? document.body.dataset.revision : null;",
+            short,
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    let kept = view_box(&browser);
+    assert!(
+        (kept.0 - before_click.0).abs() < 1e-6 && (kept.2 - before_click.2).abs() < 1e-6,
+        "the draft keeps its view: {before_click:?} → {kept:?}"
+    );
+    say(
+        "turtlebot3: zoomed in, a click on a free cell added the via-point \"added\"; the view stayed",
+    );
+    let laid_out: i64 = added
+        .as_str()
+        .and_then(|r| r.parse().ok())
+        .expect("a revision");
+
+    // The task, chosen in the draft panel (its first and last via-points).
+    browser
+        .click(&browser.find("#set-task").expect("#set-task"))
+        .expect("set the task");
+    let tasked = wait_route(&browser, None, laid_out, false, Duration::from_secs(60));
+    let now = get_json(&server, &format!("/api/sessions/{id}?world=false"));
+    let route = now["learning"]["route"]["states"]
+        .as_array()
+        .expect("a route")
+        .clone();
+    let from = route[0].as_str().expect("the start").to_string();
+    let next = route.get(1).and_then(Value::as_str).unwrap_or_default();
+
+    // Zoomed in by the wheel on the start, a drag from it to another
+    // via-point recommends that pair.
+    browser
+        .wheel(&circle(&browser, &from), (0, 0), -120)
+        .expect("wheel on the start");
+    let in_view = |name: &str| {
+        let c = rect_of(&browser, &format!("[data-via-point=\"{name}\"]"));
+        c.l >= frame.l && c.r <= frame.r && c.t >= frame.t && c.b <= frame.b
+    };
+    let to = world["pairs"]
+        .as_array()
+        .expect("pairs")
+        .iter()
+        .filter(|p| p["from"] == from.as_str() && p["to"] != next)
+        .filter_map(|p| p["to"].as_str())
+        .find(|t| in_view(t))
+        .expect("another action of the start, in view")
+        .to_string();
+    browser
+        .drag(&circle(&browser, &from), &circle(&browser, &to))
+        .expect("drag");
+    let advised = wait_route(&browser, None, tasked.revision as i64, true, short);
+    let now = get_json(&server, &format!("/api/sessions/{id}?world=false"));
+    let last = now["timeline"]["steps"]
+        .as_array()
+        .and_then(|s| s.last())
+        .expect("a step")
+        .clone();
+    assert_eq!(
+        last["action"]["advice"],
+        serde_json::json!({"kind": "pair", "state": from, "action": to}),
+        "the drag recommended ({from}, a^{to})"
+    );
+    say(&format!(
+        "turtlebot3: task set; drag {from} → {to} recommended the pair in {:.1} ms",
+        advised.latency_ms.unwrap_or(f64::NAN)
+    ));
 }

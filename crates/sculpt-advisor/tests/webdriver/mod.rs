@@ -22,6 +22,14 @@ const ELEMENT_KEY: &str = "element-6066-11e4-a52e-4f735466cecf";
 pub const CONTROL: &str = "\u{E009}";
 /// Shift.
 pub const SHIFT: &str = "\u{E008}";
+/// The arrow keys.
+pub const ARROW_LEFT: &str = "\u{E012}";
+/// Up.
+pub const ARROW_UP: &str = "\u{E013}";
+/// Right.
+pub const ARROW_RIGHT: &str = "\u{E014}";
+/// Down.
+pub const ARROW_DOWN: &str = "\u{E015}";
 
 type Result<T> = std::result::Result<T, String>;
 
@@ -466,6 +474,34 @@ impl Browser {
             Self::move_to(to, 120),
             json!({ "type": "pointerUp", "button": 0 }),
         ])
+    }
+
+    /// A real drag from `(dx, dy)` CSS pixels off the element's centre, by
+    /// `(by_x, by_y)`.
+    pub fn drag_by(&self, element: &Element, at: (i64, i64), by: (i64, i64)) -> Result<()> {
+        self.pointer(vec![
+            json!({ "type": "pointerMove", "duration": 0, "origin": element.reference(), "x": at.0, "y": at.1 }),
+            json!({ "type": "pointerDown", "button": 0 }),
+            json!({ "type": "pointerMove", "duration": 150, "origin": "pointer", "x": by.0, "y": by.1 }),
+            json!({ "type": "pointerUp", "button": 0 }),
+        ])
+    }
+
+    /// A real wheel turn over the element's centre, `(dx, dy)` CSS pixels
+    /// off it: `delta_y` below 0 scrolls up (zooms in on a map).
+    pub fn wheel(&self, element: &Element, at: (i64, i64), delta_y: i64) -> Result<()> {
+        let body = json!({ "actions": [{
+            "type": "wheel", "id": "wheel",
+            "actions": [{ "type": "scroll", "origin": element.reference(), "x": at.0, "y": at.1,
+                          "deltaX": 0, "deltaY": delta_y, "duration": 0 }],
+        }]});
+        self.command("POST", "/actions", Some(body))?;
+        self.command("DELETE", "/actions", None).map(drop)
+    }
+
+    /// Presses and releases one key.
+    pub fn press(&self, key: &str) -> Result<()> {
+        self.chord(&[], key)
     }
 
     /// Presses the modifiers and the key together, then releases them.

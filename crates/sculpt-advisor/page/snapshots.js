@@ -1,0 +1,58 @@
+// Applying snapshots: one after another, in revision order (responses and
+// events may arrive in any order), refetching the world when its revision
+// changed, then every panel redrawn.
+
+import { api } from './api.js';
+import { sessionPath, state } from './state.js';
+import { drawLearning, drawTask, setWorld } from './map.js';
+import { drawHeader } from './header.js';
+import { drawRouteSummary } from './route-summary.js';
+import { drawInspector } from './inspector.js';
+import { drawTimeline } from './timeline.js';
+import { drawCurves } from './curves.js';
+import { drawExplore } from './explore.js';
+import { drawDraft } from './drafts.js';
+
+/** Applies a snapshot after those already queued; resolves once drawn. */
+export function enqueue(snapshot, source) {
+  // A snapshot of the session shown when it was queued: one still queued
+  // from a session the page has left is dropped.
+  const id = state.id;
+  const run = state.queue.then(() => (state.id === id ? applySnapshot(snapshot, source) : false));
+  state.queue = run.catch(() => {});
+  return run;
+}
+
+/** Draws a snapshot newer than the one shown; refetches the world when it changed. */
+async function applySnapshot(snapshot, source) {
+  if (snapshot.revision <= state.revision) return false;
+  let snap = snapshot;
+  if (snap.world_revision !== state.worldRevision) {
+    if (!snap.world) {
+      const full = await api('GET', sessionPath());
+      snap = full.revision >= snap.revision ? full : { ...snap, world: full.world };
+      if (snap.revision <= state.revision) return false;
+    }
+    setWorld(snap.world, snap.world_revision, snap.task);
+  }
+  state.revision = snap.revision;
+  state.snapshot = { ...snap, world: null };
+  state.numbers = null;
+  drawSnapshot(state.snapshot);
+  state.drawn = { revision: snap.revision, at: performance.now() };
+  document.body.dataset.revision = String(snap.revision);
+  document.body.dataset.source = source;
+  return true;
+}
+
+function drawSnapshot(snap) {
+  drawHeader(snap);
+  drawTask(snap);
+  drawLearning(snap);
+  drawRouteSummary(snap);
+  drawInspector();
+  drawTimeline(snap.timeline);
+  drawCurves(snap.learning);
+  drawExplore(snap);
+  drawDraft(snap);
+}

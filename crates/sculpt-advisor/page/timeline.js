@@ -1,0 +1,63 @@
+// The timeline: every step with the route after it, the undone ones, and
+// Undo and Redo (buttons, Ctrl/Cmd+Z, Ctrl+Shift+Z or Ctrl+Y).
+
+import { $, actionEl, html, routeShort, routeWords, typing } from './dom.js';
+import { state } from './state.js';
+
+export function drawTimelineButtons(timeline) {
+  $('undo').disabled = state.busy || !timeline.can_undo;
+  $('redo').disabled = state.busy || timeline.redo.length === 0;
+}
+
+export function drawTimeline(timeline) {
+  drawTimelineButtons(timeline);
+  const items = timeline.steps.map((step, i) => stepItem(step, i === timeline.steps.length - 1 ? 'current' : null));
+  if (!items.length) items.push(html('li', { class: 'undone-head', text: 'No steps yet: choose a start and a target first.' }));
+  if (timeline.redo.length) {
+    items.push(html('li', { class: 'undone-head', text: 'Undone (Redo gives them again):' }));
+    for (const step of timeline.redo) items.push(stepItem(step, 'undone'));
+  }
+  const list = $('timeline-steps');
+  list.replaceChildren(...items);
+  list.scrollTop = list.scrollHeight;
+}
+
+function stepItem(step, cls) {
+  return html('li', { class: cls }, [
+    html('span', { class: 'label', text: step.label }),
+    html('span', { class: 'words' }, describeAction(step.action)),
+    step.route ? html('span', { class: 'route', title: routeWords(step.route.states), text: `→ ${routeShort(step.route.states)}` +
+      (step.route.end.kind === 'loop' ? ` (loops back to ${step.route.end.at})` : '') }) : null,
+  ]);
+}
+
+/** A step in words (text and elements), from its typed action. */
+function describeAction(action) {
+  switch (action.kind) {
+    case 'start': return ['learning from the start'];
+    case 'advice': return describeAdvice(action.advice);
+    case 'explore': return [`explored ${action.episodes} episodes`];
+    default: return [action.kind];
+  }
+}
+
+function describeAdvice(advice) {
+  if (advice.kind === 'pair') return ['recommended ', actionEl(advice.action), ` at ${advice.state}`];
+  return [advice.from ? `recommended via-point ${advice.state} (path from ${advice.from})`
+    : `recommended via-point ${advice.state}`];
+}
+
+/** Binds the buttons and the keys to `on.undo(t0)` and `on.redo(t0)` (t0: the event's time). */
+export function bindTimeline(on) {
+  const undo = (t0) => { if (!$('undo').disabled) on.undo(t0); };
+  const redo = (t0) => { if (!$('redo').disabled) on.redo(t0); };
+  $('undo').addEventListener('click', (e) => undo(e.timeStamp));
+  $('redo').addEventListener('click', (e) => redo(e.timeStamp));
+  // Ctrl+Z / Cmd+Z undoes; Ctrl+Shift+Z / Cmd+Shift+Z / Ctrl+Y redoes.
+  document.addEventListener('keydown', (event) => {
+    if (!(event.ctrlKey || event.metaKey) || event.altKey || typing(event.target)) return;
+    const key = event.key.toLowerCase();
+    if (key === 'z' && !event.shiftKey) { event.preventDefault(); undo(event.timeStamp); }
+    else if ((key === 'z' && event.shiftKey) || key === 'y') { event.preventDefault(); redo(event.timeStamp); }
+  });
+}
