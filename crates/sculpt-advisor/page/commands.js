@@ -11,7 +11,9 @@ import { drawTimelineButtons } from './timeline.js';
  * Posts a command of the session (`?world=false`: the world is kept), draws
  * the snapshot it answers, and records the time from the gesture `t0` to the
  * end of the redraw in `document.body.dataset.lastLatencyMs` (the redraw of
- * that revision, which the event stream may have brought first).
+ * that revision, which the event stream may have brought first), the
+ * request's in `lastRequestMs`; `lastDrawMs` is the last redraw's own time
+ * (snapshots.js).
  */
 export async function command(suffix, body, t0) {
   if (state.busy) {

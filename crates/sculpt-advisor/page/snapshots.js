@@ -38,8 +38,10 @@ async function applySnapshot(snapshot, source) {
   state.revision = snap.revision;
   state.snapshot = { ...snap, world: null };
   state.numbers = null;
+  const begun = performance.now();
   drawSnapshot(state.snapshot);
   state.drawn = { revision: snap.revision, at: performance.now() };
+  document.body.dataset.lastDrawMs = (state.drawn.at - begun).toFixed(1);
   document.body.dataset.revision = String(snap.revision);
   document.body.dataset.source = source;
   return true;

@@ -17,9 +17,8 @@ export function drawTimeline(timeline) {
     items.push(html('li', { class: 'undone-head', text: 'Undone (Redo gives them again):' }));
     for (const step of timeline.redo) items.push(stepItem(step, 'undone'));
   }
-  const list = $('timeline-steps');
-  list.replaceChildren(...items);
-  list.scrollTop = list.scrollHeight;
+  // The list's scroller shows its end (advisor.css): the latest steps.
+  $('timeline-steps').replaceChildren(...items);
 }
 
 function stepItem(step, cls) {

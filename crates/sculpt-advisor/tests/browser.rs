@@ -65,6 +65,8 @@ struct Drawn {
     latency_ms: Option<f64>,
     /// Of which the request and its answer.
     request_ms: Option<f64>,
+    /// Of which the page's redraw.
+    draw_ms: Option<f64>,
 }
 
 /// Waits until `#route` shows `states` (any when `None`) at a revision after
@@ -85,7 +87,8 @@ fn wait_route(
          if (want !== null && r.dataset.states !== want) return null;
          if ({latency} && b.latencyRevision !== r.dataset.revision) return null;
          return {{ revision: Number(r.dataset.revision), latency: b.lastLatencyMs ? Number(b.lastLatencyMs) : null,
-                  request: b.lastRequestMs ? Number(b.lastRequestMs) : null }};"
+                  request: b.lastRequestMs ? Number(b.lastRequestMs) : null,
+                  draw: b.lastDrawMs ? Number(b.lastDrawMs) : null }};"
     );
     let what = format!("route {} after revision {after}", states.unwrap_or("(any)"));
     let v = browser
@@ -95,6 +98,7 @@ fn wait_route(
         revision: v["revision"].as_u64().expect("a revision"),
         latency_ms: v["latency"].as_f64().filter(|_| latency),
         request_ms: v["request"].as_f64().filter(|_| latency),
+        draw_ms: v["draw"].as_f64().filter(|_| latency),
     }
 }
 
@@ -105,25 +109,30 @@ fn circle(browser: &Browser, name: &str) -> webdriver::Element {
         .unwrap_or_else(|e| panic!("the circle of {name}: {e}"))
 }
 
-/// Records one gesture's latency, printed at the end.
-struct Latencies(Vec<(String, f64, f64)>);
+/// Records one gesture's latency, printed at the end: the whole, the
+/// request's part and the page's redraw.
+struct Latencies(Vec<(String, f64, f64, f64)>);
 
 impl Latencies {
     fn record(&mut self, what: &str, drawn: &Drawn) {
         let ms = drawn
             .latency_ms
             .unwrap_or_else(|| panic!("no latency recorded for {what}"));
-        self.0
-            .push((what.to_string(), ms, drawn.request_ms.unwrap_or(f64::NAN)));
+        self.0.push((
+            what.to_string(),
+            ms,
+            drawn.request_ms.unwrap_or(f64::NAN),
+            drawn.draw_ms.unwrap_or(f64::NAN),
+        ));
     }
 
     fn check(&self, world: &str, limit: f64) {
-        for (what, ms, request) in &self.0 {
+        for (what, ms, request, draw) in &self.0 {
             say(&format!(
-                "latency {world}: {what}: {ms:.1} ms (limit {limit} ms; the fetch's answer came after {request:.1} ms, the event stream's snapshot may come first)"
+                "latency {world}: {what}: {ms:.1} ms (limit {limit} ms; the page's redraw took {draw:.1} ms; the fetch's answer came after {request:.1} ms, the event stream's snapshot may come first)"
             ));
         }
-        for (what, ms, _) in &self.0 {
+        for (what, ms, _, _) in &self.0 {
             assert!(
                 *ms <= limit,
                 "{world}: {what} took {ms:.1} ms from the pointer event to the redraw (limit {limit} ms)"
