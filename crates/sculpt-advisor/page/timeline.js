@@ -36,8 +36,20 @@ function describeAction(action) {
     case 'start': return ['learning from the start'];
     case 'advice': return describeAdvice(action.advice);
     case 'explore': return [`explored ${action.episodes} episodes`];
+    case 'scenario': return describeLoaded(action.steps);
     default: return [action.kind];
   }
+}
+
+/** Steps replayed from a loaded scenario, from their typed kinds. */
+function describeLoaded(steps) {
+  const advised = steps.filter((s) => s.kind === 'advise');
+  const explored = steps.filter((s) => s.kind === 'explore').reduce((n, s) => n + s.episodes, 0);
+  const parts = ['from the scenario: '];
+  advised.forEach((s, i) => parts.push(...(i ? ['; '] : []), ...describeAdvice(s.recommendation)));
+  if (explored) parts.push(`${advised.length ? '; ' : ''}explored ${explored} episodes`);
+  if (!advised.length && !explored) parts.push('converged');
+  return parts;
 }
 
 function describeAdvice(advice) {

@@ -1,5 +1,6 @@
 //! The one vocabulary by via-point name: routes and how they end,
-//! recommendations, expectations and what a check observed, and a
+//! recommendations, timeline steps, expectations and what a check
+//! observed, and a
 //! recommendation neutralised by the bound. The scenario JSON
 //! ([`crate::json`]), the experiment (`sculpt-experiment`), the session
 //! (`sculpt-session`) and the advisor's HTTP API all use these types, and
@@ -152,6 +153,67 @@ impl fmt::Display for Recommendation {
                 state,
                 from: Some(from),
             } => write!(f, "state {state} from {from}"),
+        }
+    }
+}
+
+/// A timeline step, by names (a scenario's [`crate::Step`]).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum NamedStep {
+    /// Sweep to the tolerance; snapshot the phase `label`.
+    Converge {
+        /// The phase's label.
+        label: String,
+    },
+    /// Exactly `count` sweeps.
+    Sweeps {
+        /// How many.
+        count: usize,
+    },
+    /// `episodes` episodes of exploration; snapshot the phase `label`.
+    Explore {
+        /// How many.
+        episodes: usize,
+        /// The phase's label.
+        label: String,
+    },
+    /// A recommendation.
+    Advise {
+        /// The recommendation.
+        recommendation: Recommendation,
+    },
+}
+
+impl NamedStep {
+    /// A step of `world`'s scenario, by names.
+    pub fn of(world: &World, step: &crate::Step) -> NamedStep {
+        match step {
+            crate::Step::Converge(label) => NamedStep::Converge {
+                label: label.clone(),
+            },
+            crate::Step::Sweeps(count) => NamedStep::Sweeps { count: *count },
+            crate::Step::Explore(episodes, label) => NamedStep::Explore {
+                episodes: *episodes,
+                label: label.clone(),
+            },
+            crate::Step::Advise(a) => NamedStep::Advise {
+                recommendation: Recommendation::of(world, a),
+            },
+        }
+    }
+}
+
+/// `converge (label)`, `N sweeps`, `explore N episodes (label)`, `advise …`.
+impl fmt::Display for NamedStep {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NamedStep::Converge { label } => write!(f, "converge ({label})"),
+            NamedStep::Sweeps { count } => write!(f, "{count} sweeps"),
+            NamedStep::Explore { episodes, label } => {
+                write!(f, "explore {episodes} episodes ({label})")
+            }
+            NamedStep::Advise { recommendation } => write!(f, "advise {recommendation}"),
         }
     }
 }
@@ -401,6 +463,31 @@ mod tests {
         assert!(
             bare.to_string()
                 .starts_with("neutralised by the bound; the bound holds")
+        );
+    }
+
+    #[test]
+    fn steps_in_words() {
+        let advise = NamedStep::Advise {
+            recommendation: Recommendation::State {
+                state: "hall-n".into(),
+                from: None,
+            },
+        };
+        assert_eq!(advise.to_string(), "advise state hall-n");
+        assert_eq!(NamedStep::Sweeps { count: 3 }.to_string(), "3 sweeps");
+        let explore = NamedStep::Explore {
+            episodes: 40,
+            label: "e".into(),
+        };
+        assert_eq!(explore.to_string(), "explore 40 episodes (e)");
+        assert_eq!(
+            serde_json::to_value(&explore).unwrap(),
+            serde_json::json!({"kind": "explore", "episodes": 40, "label": "e"})
+        );
+        assert_eq!(
+            NamedStep::Converge { label: "c".into() }.to_string(),
+            "converge (c)"
         );
     }
 

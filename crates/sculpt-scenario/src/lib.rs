@@ -59,7 +59,7 @@ mod write;
 
 pub use crate::builder::ScenarioBuilder;
 pub use crate::by_name::{
-    NamedCheck, Neutralised, Observed, OutsideBounds, Recommendation, Route, RouteEnd,
+    NamedCheck, NamedStep, Neutralised, Observed, OutsideBounds, Recommendation, Route, RouteEnd,
 };
 pub use crate::error::{Cause, Location, Problem, ScenarioError};
 

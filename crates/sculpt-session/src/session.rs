@@ -5,7 +5,8 @@ use std::collections::HashMap;
 use sculpt_advice::{Advice, AdviceError, PairId, StateId};
 use sculpt_learn::{LearnError, PathEnd};
 use sculpt_scenario::{
-    Check, Expectation, Neutralised, Phase, Recommendation, Replayer, Route, Scenario, Step,
+    Check, Expectation, NamedStep, Neutralised, Phase, Recommendation, Replayer, Route, Scenario,
+    Step,
 };
 
 use crate::SessionError;
@@ -767,17 +768,11 @@ impl<'s> Session<'s> {
             },
             Action::Explore(n) => ActionView::Explore { episodes: *n },
             Action::Loaded => ActionView::Scenario {
-                steps: steps.iter().map(|s| self.describe_step(s)).collect(),
+                steps: steps
+                    .iter()
+                    .map(|s| NamedStep::of(self.scenario.world(), s))
+                    .collect(),
             },
-        }
-    }
-
-    fn describe_step(&self, step: &Step) -> String {
-        match step {
-            Step::Converge(label) => format!("converge ({label})"),
-            Step::Sweeps(n) => format!("{n} sweeps"),
-            Step::Explore(n, label) => format!("explore {n} episodes ({label})"),
-            Step::Advise(a) => format!("advise {}", self.scenario.recommendation(a)),
         }
     }
 }

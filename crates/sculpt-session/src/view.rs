@@ -4,7 +4,7 @@
 //! them with their schema.
 
 use schemars::JsonSchema;
-use sculpt_scenario::{Neutralised, Recommendation, Route};
+use sculpt_scenario::{NamedStep, Neutralised, Recommendation, Route};
 use serde::Serialize;
 
 /// A global grid cell `[row, col]`, `(0, 0)` top-left.
@@ -284,9 +284,9 @@ pub enum ActionView {
         /// How many.
         episodes: usize,
     },
-    /// Steps replayed from the loaded scenario's timeline, in words.
+    /// Steps replayed from the loaded scenario's timeline.
     Scenario {
-        /// Each step, e.g. `advise pair (start, a^west-office)`.
-        steps: Vec<String>,
+        /// Each step, typed by names.
+        steps: Vec<NamedStep>,
     },
 }

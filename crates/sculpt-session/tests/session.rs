@@ -3,7 +3,7 @@
 //! every refusal by name.
 
 use proptest::prelude::*;
-use sculpt_scenario::Scenario;
+use sculpt_scenario::{NamedStep, Scenario};
 use sculpt_session::*;
 
 fn bundled(name: &str) -> Scenario {
@@ -585,6 +585,22 @@ fn loaded_steps_of_any_shape_are_redone_exactly() {
         Converge("b".into()),
     ]);
     let mut s = Session::open(&scenario, Opening::KeepTimeline, &SessionLimits::default()).unwrap();
+    // The group is shown typed, by names.
+    let shown = s.snapshot(false).timeline.steps[1].action.clone();
+    let advise = |state: &str, action: &str| NamedStep::Advise {
+        recommendation: pair(state, action),
+    };
+    assert_eq!(
+        shown,
+        ActionView::Scenario {
+            steps: vec![
+                advise("start", "west-office"),
+                NamedStep::Sweeps { count: 3 },
+                advise("hall-w", "start"),
+                NamedStep::Converge { label: "b".into() },
+            ]
+        }
+    );
     let before = learning(&s);
     s.undo().unwrap();
     assert_eq!(route(&s), A);
