@@ -466,6 +466,47 @@ mod tests {
         );
     }
 
+    /// Pins found by `cargo mutants` (docs/mutants.md): each branch of the
+    /// words, and the one predicate.
+    #[test]
+    fn observations_in_words() {
+        assert!(route(&["a"], RouteEnd::Goal).reaches_goal());
+        assert_eq!(
+            Observed::Bounds { outside: vec![] }.to_string(),
+            "every user reward within its bounds"
+        );
+        let out = |state: &str, r: f64| OutsideBounds {
+            state: state.into(),
+            action: "t".into(),
+            user_reward: r,
+            lower_bound: -1.0,
+            upper_bound: 0.05,
+        };
+        let two = Observed::Bounds {
+            outside: vec![out("a", 0.1), out("b", -2.0)],
+        };
+        assert_eq!(
+            two.to_string(),
+            "(a, a^t): r_v 0.1000 outside (-1.0000, 0.0500); (b, a^t): r_v -2.0000 outside (-1.0000, 0.0500)"
+        );
+        let one = Observed::Bounds {
+            outside: vec![out("a", 0.1)],
+        };
+        assert_eq!(
+            one.to_string(),
+            "(a, a^t): r_v 0.1000 outside (-1.0000, 0.0500)"
+        );
+        assert_eq!(Observed::Loops { from: vec![] }.to_string(), "no loop");
+        assert_eq!(
+            Observed::Loops {
+                from: vec!["x".into(), "y".into()]
+            }
+            .to_string(),
+            "loops from x, y"
+        );
+        assert_eq!(Observed::Sweeps { sweeps: 7 }.to_string(), "7 sweeps");
+    }
+
     #[test]
     fn steps_in_words() {
         let advise = NamedStep::Advise {
