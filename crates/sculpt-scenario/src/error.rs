@@ -180,6 +180,24 @@ pub enum Problem {
     Load,
 }
 
+impl Problem {
+    /// [`Problem::UnknownName`] for `name`, with the closest of `known`.
+    pub(crate) fn unknown_name<'a>(
+        kind: sculpt_topo::ItemKind,
+        name: &str,
+        known: impl IntoIterator<Item = &'a str>,
+    ) -> Problem {
+        Problem::UnknownName {
+            kind,
+            name: name.to_string(),
+            closest: sculpt_topo::closest_names(name, known)
+                .into_iter()
+                .map(String::from)
+                .collect(),
+        }
+    }
+}
+
 fn hint_text(hint: &str) -> String {
     if hint.is_empty() {
         String::new()

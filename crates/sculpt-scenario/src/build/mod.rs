@@ -65,14 +65,11 @@ impl Names<'_> {
             .map(|v| StateId(v.0))
             .map_err(|e| {
                 let known = self.world.via_points().iter().map(|v| v.name.as_str());
-                let problem = crate::error::Problem::UnknownName {
-                    kind: sculpt_topo::ItemKind::ViaPoint,
-                    name: name.to_string(),
-                    closest: sculpt_topo::closest_names(name, known)
-                        .into_iter()
-                        .map(String::from)
-                        .collect(),
-                };
+                let problem = crate::error::Problem::unknown_name(
+                    sculpt_topo::ItemKind::ViaPoint,
+                    name,
+                    known,
+                );
                 self.places.invalid(
                     path, problem,
                     e.to_string(),

@@ -28,14 +28,8 @@ pub(super) fn build_task(t: &TaskDto, names: &Names<'_>) -> Result<(Task, Target
         TargetDto::Feature(n) => {
             let f = names.world.feature_id(n).map_err(|e| {
                 let known = names.world.features().iter().map(|f| f.name.as_str());
-                let problem = crate::error::Problem::UnknownName {
-                    kind: sculpt_topo::ItemKind::Feature,
-                    name: n.clone(),
-                    closest: sculpt_topo::closest_names(n, known)
-                        .into_iter()
-                        .map(String::from)
-                        .collect(),
-                };
+                let problem =
+                    crate::error::Problem::unknown_name(sculpt_topo::ItemKind::Feature, n, known);
                 places.invalid(
                     "task.target.0",
                     problem,
