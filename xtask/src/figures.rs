@@ -177,7 +177,7 @@ fn survival(st: &Study) -> anyhow::Result<String> {
         .conditions
         .iter()
         .map(|c| {
-            let km = &c.executions.curve;
+            let km = &c.time.curve;
             let mut pts = vec![(0.0, 1.0)];
             pts.extend(km.steps.iter().copied());
             let end = km
@@ -199,11 +199,14 @@ fn survival(st: &Study) -> anyhow::Result<String> {
             marks: m,
         })
         .collect();
-    let title = format!("Runs not yet within 1 %, P learnt: {}", st.world);
+    let title = format!(
+        "Runs not yet on their reference route, P learnt: {}",
+        st.world
+    );
     line_chart_svg(&LineChart {
         title: &title,
         x_label: "controller executions",
-        y_label: "fraction of runs not settled (Kaplan–Meier)",
+        y_label: "fraction of runs not on the reference (Kaplan–Meier)",
         series: &series,
         events: &[],
         y_range: Some((0.0, 1.0)),
@@ -212,14 +215,14 @@ fn survival(st: &Study) -> anyhow::Result<String> {
     .context("drawing a survival curve")
 }
 
-/// Median and quartiles of executions to settle, per world and condition.
+/// Median and quartiles of cumulative regret, per world and condition.
 fn quartiles(studies: &[&Study]) -> anyhow::Result<String> {
     let notes: Vec<Vec<String>> = studies
         .iter()
         .map(|st| {
             st.conditions
                 .iter()
-                .map(|c| format!("{}/{} settled", c.executions.settled, c.executions.n))
+                .map(|c| format!("{}/{} reached the reference", c.time.settled, c.time.n))
                 .collect()
         })
         .collect();
@@ -232,9 +235,9 @@ fn quartiles(studies: &[&Study]) -> anyhow::Result<String> {
                 .zip(notes)
                 .map(|(c, note)| QuartileEntry {
                     label: &c.label,
-                    median: c.executions.median,
-                    q1: c.executions.q1,
-                    q3: c.executions.q3,
+                    median: Some(c.regret.median),
+                    q1: Some(c.regret.q1),
+                    q3: Some(c.regret.q3),
                     note: Some(note),
                 })
                 .collect()
@@ -249,8 +252,8 @@ fn quartiles(studies: &[&Study]) -> anyhow::Result<String> {
         })
         .collect();
     quartile_chart_svg(&QuartileChart {
-        title: "Executions until within 1 % for good (median, quartiles; P learnt)",
-        y_label: "controller executions",
+        title: "Cumulative regret over the budget (median, quartiles; P learnt)",
+        y_label: "regret (executions' worth of the reference value)",
         groups: &groups,
     })
     .context("drawing the speed-up chart")
@@ -281,7 +284,14 @@ fn fading(run: &PaperRun) -> anyhow::Result<Vec<(String, String)>> {
         "episode",
         "fraction of seeds / estimate",
         &[
-            ("route follows the pair".into(), pts(&|p| p.uses_pair)),
+            (
+                "advised: route follows the pair".into(),
+                pts(&|p| p.uses_pair),
+            ),
+            (
+                "unadvised, same seeds: route follows the pair".into(),
+                pts(&|p| p.uses_pair_unadvised),
+            ),
             (
                 "route reaches the target".into(),
                 pts(&|p| p.reaches_target),

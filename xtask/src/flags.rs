@@ -51,7 +51,8 @@ xflags::xflags! {
         cmd reproduce-paper {
             /// Output folder (default target/reproduce-paper).
             optional --out out: PathBuf
-            /// Seeds per condition of the learnt-P studies (default 200).
+            /// Seeds per condition of the learnt-P studies (default 200;
+            /// also caps the robustness runs' 50).
             optional --seeds seeds: usize
             /// Compare with the committed golden report
             /// (docs/golden/report.json) and docs/figure4.svg; exit 1 on drift.

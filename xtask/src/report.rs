@@ -3,14 +3,17 @@
 
 use std::fmt::Write as _;
 
-use sculpt_experiment::{ALONG_A, ALPHA, Claim, NO_ADVICE, PaperRun, Study};
+use sculpt_experiment::stats::format_p;
+use sculpt_experiment::{
+    ALONG_A, Claim, EQUIVALENCE_MARGIN, NO_ADVICE, PaperRun, SENSITIVITY, Study, Verdict, WINDOW,
+};
 
-fn yes(holds: bool) -> &'static str {
-    if holds { "yes" } else { "**no**" }
-}
-
-fn executions(v: Option<f64>) -> String {
-    v.map_or_else(|| "not reached".into(), |x| format!("{x:.0} executions"))
+/// A verdict in a table cell: anything but "yes" stands out.
+fn verdict(v: Verdict) -> String {
+    match v {
+        Verdict::Yes => "yes".into(),
+        other => format!("**{}**", other.word()),
+    }
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -28,7 +31,9 @@ pub(crate) fn markdown(run: &PaperRun) -> String {
     for st in std::iter::once(&head.paper_study).chain(&run.more_studies) {
         study(&mut md, st);
     }
+    robustness(&mut md, run);
     fading(&mut md, run);
+    advice_choice(&mut md, run);
     smoothing(&mut md, run);
     readings(&mut md);
     md
@@ -78,7 +83,7 @@ fn header(md: &mut String, run: &PaperRun) {
 fn claims(md: &mut String, title: &str, claims: &[Claim]) {
     let _ = writeln!(
         md,
-        "## {title}\n\n| claim | on | holds | measured |\n|---|---|---|---|"
+        "## {title}\n\n| claim | on | verdict | measured |\n|---|---|---|---|"
     );
     for c in claims {
         let _ = writeln!(
@@ -86,7 +91,7 @@ fn claims(md: &mut String, title: &str, claims: &[Claim]) {
             "| {} | {} | {} | {} |",
             c.id.statement(),
             c.scope,
-            yes(c.holds),
+            verdict(c.verdict),
             c.evidence
         );
     }
@@ -111,7 +116,11 @@ fn scale(md: &mut String, run: &PaperRun) {
         "---|".repeat(rs.len())
     );
     for row in &run.scale_table {
-        let cells: Vec<&str> = row.holds.iter().map(|h| h.map_or("–", yes)).collect();
+        let cells: Vec<String> = row
+            .verdicts
+            .iter()
+            .map(|h| h.map_or_else(|| "–".into(), verdict))
+            .collect();
         let _ = writeln!(
             md,
             "| {} | {} | {} |",
@@ -160,24 +169,31 @@ fn study(md: &mut String, st: &Study) {
     );
     let _ = writeln!(
         md,
-        "Learning is over when the greedy route's true value is within 1 % of the value of the route the condition converges to with P known (the reference) and stays there. With P known: sweeps from scratch, advice given before the first sweep. With P learnt: executions, censored at the budget.\n"
+        "Each condition's *reference route* is the route it converges to with P known. *Regret* is the sum over executions (sweeps, P known) of the gap between the reference's true value and the greedy route's, in reference values; *time to the reference* is the first execution after which the greedy route is the reference route through the {WINDOW}th episode after (censored otherwise). With P learnt: {} paired seeds of {} episodes. The earliest any learner's route can reach the goal: sweep {} (synchronous), {} (in place); execution {} with P learnt.\n",
+        st.budget.seeds,
+        st.budget.episodes,
+        st.floor_sweeps[0],
+        st.floor_sweeps[1],
+        st.floor_executions
     );
     let _ = writeln!(
         md,
-        "| condition | reference route | reference value | sweeps to 1 % (sync / in place) | sweeps to tolerance (sync / in place) | executions: median [IQR] | settled (95 % CI) |\n|---|---|---|---|---|---|---|"
+        "| condition | reference route | reference value | P known: sweeps to the route (sync / in place) | P known: regret (sync / in place) | regret: median [IQR] | time to the reference: median [IQR] | reached (95 % CI) |\n|---|---|---|---|---|---|---|---|"
     );
+    let sweeps = |s: Option<usize>| s.map_or_else(|| "never".into(), |s| s.to_string());
     for c in &st.conditions {
-        let e = &c.executions;
+        let e = &c.time;
         let _ = writeln!(
             md,
-            "| {} | {} | {:.6} | {} / {} | {} / {} | {} [{}–{}] | {}/{} ({:.0}–{:.0} %) |",
+            "| {} | {} | {:.6} | {} / {} | {:.3} / {:.3} | {} | {} [{}–{}] | {}/{} ({:.0}–{:.0} %) |",
             c.label,
             c.reference_route.join(" → "),
             c.reference_value,
-            c.sweeps_to_criterion[0],
-            c.sweeps_to_criterion[1],
-            c.sweeps_to_tolerance[0],
-            c.sweeps_to_tolerance[1],
+            sweeps(c.known[0].sweeps_to_route),
+            sweeps(c.known[1].sweeps_to_route),
+            c.known[0].regret,
+            c.known[1].regret,
+            c.regret_text(),
             opt(e.median),
             opt(e.q1),
             opt(e.q3),
@@ -187,15 +203,118 @@ fn study(md: &mut String, st: &Study) {
             100.0 * e.settled_ci.1
         );
     }
+    md.push('\n');
     for cmp in &st.comparisons {
+        let r = &cmp.regret;
         let _ = writeln!(
             md,
-            "\n{} against {}: log-rank χ² = {:.2}, p = {:.3}; Fisher's exact test on the settled fractions p = {:.3}.",
-            cmp.other, cmp.baseline, cmp.log_rank.0, cmp.log_rank.1, cmp.fisher_p
+            "- *{}* against *{}*, paired by seed: regret difference median {:+.2} (95 % CI {:+.2} to {:+.2}; lower in {}, higher in {}, equal in {} of {} pairs), Wilcoxon signed-rank {}{}; equivalence margin {:.2} either way ({}). Time: {} pairs faster, {} slower, {} at the same execution, {} unordered; net {:+.2} (95 % CI {:+.2} to {:+.2}), sign test {}{}.",
+            cmp.other,
+            cmp.baseline,
+            r.median_difference,
+            r.ci95.0,
+            r.ci95.1,
+            r.lower,
+            r.higher,
+            r.equal,
+            r.n,
+            format_p(r.wilcoxon.p),
+            r.p_holm.map_or_else(
+                || " (not in the Holm family: not tested)".into(),
+                |p| format!(", Holm-adjusted {}", format_p(p))
+            ),
+            r.margin,
+            if cmp.equivalent() {
+                "90 % CI inside: equivalent"
+            } else {
+                "not shown equivalent"
+            },
+            cmp.time.faster,
+            cmp.time.slower,
+            cmp.time.same,
+            cmp.time.undetermined,
+            cmp.time.net,
+            cmp.time.ci95.0,
+            cmp.time.ci95.1,
+            format_p(cmp.time.sign_p),
+            if cmp.tested() {
+                ""
+            } else {
+                "; **not testable**: the baseline's median time is the floor"
+            }
         );
     }
+    sensitivity(md, st);
+    final_routes(md, st);
     why(md, st);
     md.push('\n');
+}
+
+/// "Within x %" instead of the route: how much a threshold would decide.
+fn sensitivity(md: &mut String, st: &Study) {
+    let heads: Vec<String> = SENSITIVITY
+        .iter()
+        .map(|x| format!("within {} %", 100.0 * x))
+        .collect();
+    let _ = writeln!(
+        md,
+        "\nSensitivity: time to within x % of the reference value (two-sided, same window) instead of the route; reached k/n, median executions.\n\n| condition | the route | {} |\n|---|---|{}",
+        heads.join(" | "),
+        "---|".repeat(heads.len())
+    );
+    for c in &st.conditions {
+        let cells: Vec<String> = c
+            .sensitivity
+            .iter()
+            .map(|x| format!("{}/{}, {}", x.settled, x.n, opt(x.median)))
+            .collect();
+        let _ = writeln!(
+            md,
+            "| {} | {}/{}, {} | {} |",
+            c.label,
+            c.time.settled,
+            c.time.n,
+            opt(c.time.median),
+            cells.join(" | ")
+        );
+    }
+}
+
+/// Where the runs ended: the distribution of final routes.
+fn final_routes(md: &mut String, st: &Study) {
+    let _ = writeln!(
+        md,
+        "\nFinal routes after {} episodes (runs; value relative to the reference):\n",
+        st.budget.episodes
+    );
+    for c in &st.conditions {
+        let shown: Vec<String> = c
+            .final_routes
+            .iter()
+            .take(4)
+            .map(|f| {
+                format!(
+                    "{}{} ({}; {:+.2} %)",
+                    f.route.join(" → "),
+                    if f.is_reference { " [reference]" } else { "" },
+                    f.runs,
+                    100.0 * f.relative_value
+                )
+            })
+            .collect();
+        let rest: usize = c.final_routes.iter().skip(4).map(|f| f.runs).sum();
+        let _ = writeln!(
+            md,
+            "- {}: {}{}",
+            c.label,
+            shown.join("; "),
+            if rest > 0 {
+                format!("; {rest} on other routes")
+            } else {
+                String::new()
+            }
+        );
+    }
 }
 
 /// What the study's numbers say, and the mechanism behind them.
@@ -203,49 +322,113 @@ fn why(md: &mut String, st: &Study) {
     let (Some(none), Some(along)) = (st.condition(NO_ADVICE), st.condition(ALONG_A)) else {
         return;
     };
-    let (a, b) = (none.sweeps_to_criterion[0], along.sweeps_to_criterion[0]);
-    let compare = if b < a {
-        "fewer"
-    } else if b == a {
-        "the same number of"
-    } else {
-        "more"
-    };
-    let ratio = along.sweeps_to_tolerance[0] as f64 / none.sweeps_to_tolerance[0].max(1) as f64;
-    let mechanism = if b >= a {
-        ": dynamic programming from Q = 0 carries the final reward one controller per sweep whatever the advice, and f₁ ∝ (1 − γ) Q is 0 until values arrive, so advice given up front cannot shorten that"
-    } else {
-        ""
-    };
+    let (a, b) = (none.known[0], along.known[0]);
+    let floor = a.sweeps_to_route.is_some_and(|s| s <= st.floor_sweeps[0]);
+    let ratio = b.sweeps_to_tolerance as f64 / a.sweeps_to_tolerance.max(1) as f64;
     let _ = writeln!(
         md,
-        "\n*P known:* advice along (a) needs {compare} sweeps to the criterion ({b} against {a}){mechanism}. To the tolerance it needs {ratio:.1}× the sweeps: the smoothed user reward converges at the rate 1 − α_v, slower than Q."
+        "\n*P known:* {} To the tolerance advice along (a) needs {ratio:.1}× the sweeps: the smoothed user reward converges at the rate 1 − α_v, slower than Q.",
+        if floor {
+            "without advice the route is the reference from the earliest sweep at which any learner's can be, so no advice can be faster (dynamic programming from Q = 0 carries the reward one controller per sweep whatever the advice, and f₁ ∝ (1 − γ) Q is 0 until values arrive)."
+        } else {
+            "the baseline is above the floor, so advice given up front can shorten the way to the route."
+        }
     );
-    let p = st.comparison(ALONG_A).map_or(1.0, |c| c.log_rank.1);
-    let (en, ea) = (&none.executions, &along.executions);
-    let sooner = ea.median.unwrap_or(f64::INFINITY) < en.median.unwrap_or(f64::INFINITY);
-    let verdict = if p < ALPHA && sooner {
-        "settles sooner"
-    } else {
-        "does not settle measurably sooner"
-    };
+    if let Some(cmp) = st.comparison(ALONG_A) {
+        let word = match cmp.verdict() {
+            Verdict::Yes => "lowers regret",
+            Verdict::No => "does not lower regret",
+            Verdict::Inconclusive => {
+                "may or may not lower regret (neither significant nor shown equivalent)"
+            }
+            Verdict::NotTestable => {
+                "cannot be shown to lower regret: without it the robot is already on the route as early as any learner can be"
+            }
+        };
+        let _ = writeln!(
+            md,
+            "\n*P learnt:* advice along (a) {word}: median regret {} without it, {} with it; reached the reference {}/{} and {}/{}. Advice pays where exploration must find the route among many, and has nothing to add where the task alone finds it within a few episodes.",
+            none.regret_text(),
+            along.regret_text(),
+            none.time.settled,
+            none.time.n,
+            along.time.settled,
+            along.time.n
+        );
+    }
+}
+
+/// The verdicts at other budgets and with a decaying ε.
+fn robustness(md: &mut String, run: &PaperRun) {
+    let head = &run.scales[0];
+    let r = &run.config.robustness;
     let _ = writeln!(
         md,
-        "\n*P learnt:* with advice along (a) the robot {verdict} (log-rank p = {p:.3}). Without advice {}/{} runs settled, median {}; with it {}/{}, median {}. Advice pays where exploration must find a good route among many, and has nothing to add where the task alone settles within a few episodes.",
-        en.settled,
-        en.n,
-        executions(en.median),
-        ea.settled,
-        ea.n,
-        executions(ea.median)
+        "## Robustness: budget and exploration schedule (R = {}, {} seeds)\n\nThe P-learnt regret comparisons again, on separate runs of {} seeds lasting {} episodes, read at each budget, with ε fixed and decaying. p is unadjusted here.\n\n| world | condition | schedule | episodes | median difference (95 % CI) | p | verdict |\n|---|---|---|---|---|---|---|",
+        head.final_reward,
+        r.seeds,
+        r.seeds,
+        r.budgets.iter().max().copied().unwrap_or(0)
     );
+    for st in std::iter::once(&head.paper_study).chain(&run.more_studies) {
+        for row in &st.robustness {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {:+.2} ({:+.2} to {:+.2}) | {} | {} |",
+                st.world,
+                row.other,
+                row.schedule.text(),
+                row.episodes,
+                row.median_difference,
+                row.ci95.0,
+                row.ci95.1,
+                format_p(row.p),
+                verdict(row.verdict)
+            );
+        }
+    }
+    md.push('\n');
+}
+
+/// How Figure 4's advice was chosen.
+fn advice_choice(md: &mut String, run: &PaperRun) {
+    let _ = writeln!(
+        md,
+        "## How Figure 4's advice was chosen\n\nThe paper draws its advice without saying how it was picked; this world's advice was picked from candidates. Advice 1 candidates: every pair (s, a′) with s on (a) and a′ off it; advice 2 candidates: every pair (t, a^u) with t on (b) and u before t on (b) (it would close a loop). *Three paths by f₂*: (c) reaches the target loop-free, differs from (a) and (b), and without f₂ the same advice gives another route.\n\n| R | advice 1 candidates | (b) through the pair | advice 2 candidates (after the chosen advice 1) | three paths by f₂ | which | the chosen advice 2 reproduces | all combinations: three paths |\n|---|---|---|---|---|---|---|---|"
+    );
+    for sc in &run.scales {
+        let c = &sc.advice_choice;
+        let which: Vec<String> = c
+            .reproducing
+            .iter()
+            .map(|(t, u)| format!("({t}, a^{u})"))
+            .collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} of {} |",
+            c.final_reward,
+            c.first_candidates,
+            c.first_through,
+            c.second_candidates,
+            c.three_paths,
+            if which.is_empty() {
+                "–".into()
+            } else {
+                which.join(", ")
+            },
+            c.chosen_reproduces,
+            c.all_three_paths,
+            c.all_combinations
+        );
+    }
+    md.push('\n');
 }
 
 fn fading(md: &mut String, run: &PaperRun) {
     let f = &run.scales[0].fading;
     let _ = writeln!(
         md,
-        "## Incorrect advice fades (P learnt, {} seeds)\n\nThe advisor recommends ({}, a^{}) before learning; in truth that controller succeeds with P = {}.\n\n| episode | median executions | median r_v | median P̂ | route follows the pair | route reaches the target |\n|---|---|---|---|---|---|",
+        "## Incorrect advice fades (P learnt, {} seeds)\n\nThe advisor recommends ({}, a^{}) before learning; in truth that controller succeeds with P = {}.\n\n| episode | median executions | median r_v | median P̂ | route follows the pair: advised | unadvised, same seeds | route reaches the target |\n|---|---|---|---|---|---|---|",
         f.seeds, f.pair.0, f.pair.1, f.true_p
     );
     let n = f.points.len();
@@ -258,12 +441,13 @@ fn fading(md: &mut String, run: &PaperRun) {
     {
         let _ = writeln!(
             md,
-            "| {} | {:.0} | {:.4} | {:.3} | {:.0} % | {:.0} % |",
+            "| {} | {:.0} | {:.4} | {:.3} | {:.0} % | {:.0} % | {:.0} % |",
             p.episode,
             p.executions,
             p.user_reward,
             p.p_hat,
             100.0 * p.uses_pair,
+            100.0 * p.uses_pair_unadvised,
             100.0 * p.reaches_target
         );
     }
@@ -299,5 +483,8 @@ fn smoothing(md: &mut String, run: &PaperRun) {
 }
 
 fn readings(md: &mut String) {
-    md.push_str("## Readings\n\n- R = 1 by default; f₂ is clamped at 0 (a discouragement never rewards) and approaches the lower bound as ω*(|bias|) of it, so it never sits on it. `docs/readings.md` states every reading the project follows.\n- A route's *true value* is its expected discounted task reward under the true success probabilities, user rewards excluded.\n- Censored counts are summarised by Kaplan–Meier medians and quartiles (\"not reached\" when too many runs never settled), never by a mean and standard deviation.\n\n## Figures\n\n- [Figure 3](figure3.svg), [Figure 4](figure4.svg), [Figure 5](figure5.svg), [Figure 6](figure6.svg)\n- Survival curves: [paper world](survival-0.svg), [TurtleBot3 world](survival-1.svg), [generated world](survival-2.svg); [medians and quartiles](speedup.svg)\n- [Fading: user reward](fading-reward.svg), [fading: route](fading-route.svg), [smoothing](smoothing.svg)\n- [report.json](report.json): the whole run as data\n");
+    let margin = 100.0 * EQUIVALENCE_MARGIN;
+    md.push_str(&format!("## Readings\n\n- R = 1 by default; f₂ is clamped at 0 (a discouragement never rewards) and approaches the lower bound as ω*(|bias|) of it, so it never sits on it. `docs/readings.md` states every reading the project follows.\n- A route's *true value* is its expected discounted task reward under the true success probabilities, user rewards excluded.\n- No claim about learning speed hangs on a threshold: regret and time to the reference route decide; \"within x %\" is only the sensitivity table.
+- Conditions share their seeds (common random numbers) and are compared pair by pair: Wilcoxon signed-rank on regret (Holm-corrected across the P-learnt family), the exact sign test on ordered times, 95 % percentile-bootstrap intervals (2,000 resamples, seeded). \"no\" needs a significant opposite effect or equivalence (the 90 % interval of the median difference within {margin} % of the baseline's median regret); otherwise \"inconclusive\". \"not testable (floor)\": the baseline is already as fast as any learner can be.
+- Censored times are summarised by Kaplan–Meier medians and quartiles (\"not reached\" when too many runs never reached the reference), regret by median and quartiles (type 7: the median of an even count is the mean of the two middle values), never by a mean and standard deviation.\n\n## Figures\n\n- [Figure 3](figure3.svg), [Figure 4](figure4.svg), [Figure 5](figure5.svg), [Figure 6](figure6.svg)\n- Survival curves: [paper world](survival-0.svg), [TurtleBot3 world](survival-1.svg), [generated world](survival-2.svg); [medians and quartiles](speedup.svg)\n- [Fading: user reward](fading-reward.svg), [fading: route](fading-route.svg), [smoothing](smoothing.svg)\n- [report.json](report.json): the whole run as data, with every seed's regret, time and final route\n"));
 }

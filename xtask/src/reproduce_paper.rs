@@ -41,6 +41,7 @@ impl flags::ReproducePaper {
         let mut config = Config::paper();
         if let Some(seeds) = self.seeds {
             config.budget.seeds = seeds;
+            config.robustness.seeds = config.robustness.seeds.min(seeds);
         }
         config.provenance = provenance();
         let dir = root.join("scenarios");
@@ -180,7 +181,7 @@ fn check(root: &Path, out: &Path) -> Result<(), Failure> {
     }
     let shown: Vec<&String> = drift.iter().take(25).collect();
     Err(Failure::negative(anyhow::anyhow!(
-        "the fresh report drifted from {GOLDEN} in {} places (a claim's verdict among them shows as `holds`):\n  {}\nIf the change is intended, run `cargo xtask reproduce-paper --bless` and commit the result.",
+        "the fresh report drifted from {GOLDEN} in {} places (a claim's verdict among them shows as `verdict`):\n  {}\nIf the change is intended, run `cargo xtask reproduce-paper --bless` and commit the result.",
         drift.len(),
         shown
             .iter()
@@ -259,12 +260,12 @@ mod tests {
     #[test]
     fn verdicts_shapes_and_text_must_match_exactly() {
         let d = drift(
-            json!({"claims": [{"holds": false}]}),
-            json!({"claims": [{"holds": true}]}),
+            json!({"claims": [{"verdict": "no"}]}),
+            json!({"claims": [{"verdict": "yes"}]}),
         );
         assert_eq!(
             d,
-            ["run.claims[0].holds: true in the golden report, false now"]
+            ["run.claims[0].verdict: \"yes\" in the golden report, \"no\" now"]
         );
         assert_eq!(drift(json!([1]), json!([1, 2])).len(), 1);
         assert_eq!(drift(json!({"a": 1}), json!({"b": 1})).len(), 1);

@@ -308,7 +308,7 @@ fn reproduce_paper_writes_its_files() {
         .iter()
         .find(|c| c["id"] == "loop_without_bounds")
         .unwrap();
-    assert_eq!(loop_claim["holds"], true);
+    assert_eq!(loop_claim["verdict"], "yes");
     let md = std::fs::read_to_string(out_dir.join("report.md")).unwrap();
     assert!(
         md.contains("| Without the bounds the same advice forms the loop of Figure 3 | paper world, P known, R = 1 | yes |"),

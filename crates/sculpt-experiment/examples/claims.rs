@@ -32,7 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for c in &run.claims {
         println!(
             "[{}] {:?} ({}): {}",
-            if c.holds { "yes" } else { "NO " },
+            c.verdict.word(),
             c.id,
             c.scope,
             c.evidence

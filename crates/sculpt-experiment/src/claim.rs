@@ -27,20 +27,25 @@ pub enum ClaimId {
     /// bounds."
     UserRewardsWithinBounds,
     /// "The learning process is generally accelerated by the provision of
-    /// advice", with P known: sweeps until the greedy route's true value is
-    /// within 1 % of the optimum for good.
+    /// advice", with P known: cumulative regret over the sweeps and sweeps
+    /// to the reference route.
     SpeedupSweeps,
-    /// The same with P learnt: controller executions.
+    /// The same with P learnt: cumulative regret over the executions
+    /// (paired seeds) and time to the reference route.
     SpeedupExecutions,
     /// "… the exception being advice that is intended to modify or tune the
-    /// policy": advice 1 against none, executions with P learnt.
+    /// policy": advice 1 against none, the tuned route (b) as its reference
+    /// (reaching (a) instead is regret, not success).
     TuningCostsTime,
     /// "The bounds prevent advice from changing the task itself": incorrect
     /// advice leaves the target reached, loop-free.
     IncorrectAdviceKeepsTask,
     /// "Incorrect advice is ultimately ignored, as its effects diminish over
-    /// time": advice towards an unreliable controller, P learnt.
+    /// time", on the route: advice towards an unreliable controller, P
+    /// learnt, against unadvised runs with the same seeds.
     IncorrectAdviceFades,
+    /// The same, on the user reward of the advised pair.
+    IncorrectRewardFades,
     /// "An incremental user reward update scheme is essential for
     /// oscillation-free convergence": α_v = 1 against smaller.
     SmoothingPreventsOscillation,
@@ -48,7 +53,7 @@ pub enum ClaimId {
 
 impl ClaimId {
     /// Every claim, in report order.
-    pub const ALL: [ClaimId; 12] = [
+    pub const ALL: [ClaimId; 13] = [
         ClaimId::BestPathByValue,
         ClaimId::AdviceOneGivesB,
         ClaimId::BoundsKeepCLoopFree,
@@ -60,6 +65,7 @@ impl ClaimId {
         ClaimId::TuningCostsTime,
         ClaimId::IncorrectAdviceKeepsTask,
         ClaimId::IncorrectAdviceFades,
+        ClaimId::IncorrectRewardFades,
         ClaimId::SmoothingPreventsOscillation,
     ];
 
@@ -93,7 +99,10 @@ impl ClaimId {
                 "Incorrect advice cannot change the task: the target is still reached, loop-free"
             }
             ClaimId::IncorrectAdviceFades => {
-                "The effect of incorrect advice diminishes over time (P learnt)"
+                "The pull of incorrect advice on the route diminishes over time (P learnt)"
+            }
+            ClaimId::IncorrectRewardFades => {
+                "The user reward of incorrect advice diminishes over time (P learnt)"
             }
             ClaimId::SmoothingPreventsOscillation => {
                 "Incremental smoothing of the user reward is essential for oscillation-free convergence"
@@ -129,6 +138,41 @@ impl Measure {
     }
 }
 
+/// What a measurement says of a claim.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The measurement supports the claim (significantly, where tested).
+    Yes,
+    /// It contradicts it: the opposite effect, significantly, or an effect
+    /// equivalent to none within the stated margin (or, deterministic,
+    /// none at all).
+    No,
+    /// Neither: no significant effect, and not shown equivalent to none.
+    Inconclusive,
+    /// The design cannot tell: the baseline is already at the floor of the
+    /// measure, so nothing could beat it.
+    NotTestable,
+}
+
+impl Verdict {
+    /// `Yes` if `holds`, else `No`: for claims decided by a deterministic
+    /// check.
+    pub fn of(holds: bool) -> Verdict {
+        if holds { Verdict::Yes } else { Verdict::No }
+    }
+
+    /// In words: `yes`, `no`, `inconclusive`, `not testable (floor)`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Yes => "yes",
+            Verdict::No => "no",
+            Verdict::Inconclusive => "inconclusive",
+            Verdict::NotTestable => "not testable (floor)",
+        }
+    }
+}
+
 /// A claim, checked.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Claim {
@@ -136,10 +180,17 @@ pub struct Claim {
     pub id: ClaimId,
     /// What it was checked on: a world, an update mode, …
     pub scope: String,
-    /// Whether the measurement says it holds.
-    pub holds: bool,
+    /// What the measurement says.
+    pub verdict: Verdict,
     /// The measurement in one sentence, with its numbers.
     pub evidence: String,
     /// The numbers themselves.
     pub measures: Vec<Measure>,
+}
+
+impl Claim {
+    /// Whether the verdict is [`Verdict::Yes`].
+    pub fn holds(&self) -> bool {
+        self.verdict == Verdict::Yes
+    }
 }

@@ -285,7 +285,7 @@ impl Figure4 {
         Claim {
             id,
             scope: self.scope(),
-            holds,
+            verdict: crate::Verdict::of(holds),
             evidence,
             measures,
         }
@@ -391,7 +391,7 @@ impl Figure4 {
         Claim {
             id: ClaimId::DiscouragementReroutesC,
             scope: scope.to_string(),
-            holds: differs && avoids_t && fell && discouraged,
+            verdict: crate::Verdict::of(differs && avoids_t && fell && discouraged),
             evidence: format!(
                 "(c) {} (a) and (b) and {} {t}; V({t}) fell from {:.4} (b) to {:.4} (c) while its other {} actions carry user rewards down to {:.4} (f₂); with every discouragement switched off the same advice gives {}",
                 if differs {
@@ -413,4 +413,167 @@ impl Figure4 {
             ],
         }
     }
+}
+
+/// How the two pieces of advice of Figure 4 were chosen, disclosed: the
+/// candidates at one final reward and how many of them reproduce the
+/// figure.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AdviceChoice {
+    /// `R`.
+    pub final_reward: f64,
+    /// Candidates for advice 1: every pair `(s, a′)` with `s` on (a) (not
+    /// the goal) and `a′` not (a)'s next via-point.
+    pub first_candidates: usize,
+    /// Those that give a route (b) through the pair, other than (a).
+    pub first_through: usize,
+    /// Loop-closing candidates for advice 2 after the scenario's advice 1:
+    /// every pair `(t, a^u)` with `t` on (b) (not the goal) and `u` a
+    /// via-point before `t` on (b).
+    pub second_candidates: usize,
+    /// Those that give three distinct paths by f₂: (c) reaches the target
+    /// loop-free, differs from (a) and (b), and with f₂ switched off the
+    /// same advice gives another route than (c).
+    pub three_paths: usize,
+    /// The reproducing advice-2 candidates, `(t, u)` by name.
+    pub reproducing: Vec<(String, String)>,
+    /// Whether the scenario's advice 2 is one of them.
+    pub chosen_reproduces: bool,
+    /// Over every advice-1 candidate with (b) through it: the
+    /// `(advice 1, advice 2)` combinations tried, and how many reproduce.
+    pub all_combinations: usize,
+    /// See `all_combinations`.
+    pub all_three_paths: usize,
+}
+
+/// Whether advice `(first, second)` gives three distinct paths by f₂.
+fn reproduces(ctx: &Ctx<'_>, a: &[String], advice: Figure4Advice) -> Result<bool, ExperimentError> {
+    let ctx = Ctx {
+        s: ctx.s,
+        task: ctx.task.clone(),
+        p: ctx.p.clone(),
+        t: advice.second.0,
+    };
+    let (_, paper, _) = ctx.run(RewardModel::Paper, advice, ["a", "b", "c"])?;
+    let (b, c) = (&paper[1], &paper[2]);
+    if !(c.route.reaches_goal() && c.loop_free)
+        || c.route.states == a
+        || c.route.states == b.route.states
+    {
+        return Ok(false);
+    }
+    let (_, no_f2, _) = ctx.run(
+        RewardModel::Custom(Arc::new(WithoutF2)),
+        advice,
+        ["-", "-", "c"],
+    )?;
+    Ok(no_f2[2].route.states != c.route.states)
+}
+
+/// The loop-closing advice-2 candidates on route (b).
+fn loop_closing(
+    s: &Scenario,
+    b: &[StateId],
+    goal: &dyn Fn(StateId) -> bool,
+) -> Vec<(StateId, StateId)> {
+    let mut out = Vec::new();
+    for (i, &t) in b.iter().enumerate() {
+        if goal(t) {
+            continue;
+        }
+        for &u in &b[..i] {
+            if s.graph().pair(t, u).is_some() {
+                out.push((t, u));
+            }
+        }
+    }
+    out
+}
+
+/// Enumerates the candidates for Figure 4's advice at final reward `r`.
+pub fn advice_choice(s: &Scenario, r: f64) -> Result<AdviceChoice, ExperimentError> {
+    use rayon::prelude::*;
+    let chosen = Figure4Advice::of(s)?;
+    let task = Task {
+        final_reward: r,
+        ..s.task().clone()
+    };
+    let ctx = Ctx {
+        s,
+        task: task.clone(),
+        p: s.known_probabilities()?,
+        t: chosen.second.0,
+    };
+    let mut l = TaskLearner::new(s.graph(), task.clone(), s.params(), RewardModel::Paper)?;
+    l.run(&ctx.p)?;
+    let a = l.greedy_path(task.start).states;
+    let a_names: Vec<String> = a.iter().map(|&x| s.state_name(x).to_string()).collect();
+    let goal = |x: StateId| task.goals.contains(&x);
+    let firsts: Vec<(StateId, StateId)> = a
+        .iter()
+        .enumerate()
+        .filter(|&(_, &x)| !goal(x))
+        .flat_map(|(i, &x)| {
+            let next = a.get(i + 1).copied();
+            s.graph()
+                .pairs(x)
+                .map(|k| s.graph().target(PairId(k as u32)))
+                .filter(move |&t| Some(t) != next)
+                .map(move |t| (x, t))
+        })
+        .collect();
+    // Route (b) of each advice-1 candidate, if it goes through the pair.
+    let bs: Vec<Option<Vec<StateId>>> = firsts
+        .par_iter()
+        .map(|&(x, t)| -> Result<_, ExperimentError> {
+            let mut l = l.clone();
+            l.advise(
+                &Advice::Pair {
+                    state: x,
+                    target: t,
+                },
+                &ctx.p,
+            )?;
+            l.run(&ctx.p)?;
+            let b = l.greedy_path(task.start);
+            let through = b.states.windows(2).any(|w| (w[0], w[1]) == (x, t));
+            Ok((through && b.reaches_goal() && b.states != a).then_some(b.states))
+        })
+        .collect::<Result<_, _>>()?;
+    let combos: Vec<Figure4Advice> = firsts
+        .iter()
+        .zip(&bs)
+        .filter_map(|(&first, b)| b.as_ref().map(|b| (first, b)))
+        .flat_map(|(first, b)| {
+            loop_closing(s, b, &goal)
+                .into_iter()
+                .map(move |second| Figure4Advice { first, second })
+        })
+        .collect();
+    let results: Vec<bool> = combos
+        .par_iter()
+        .map(|&adv| reproduces(&ctx, &a_names, adv))
+        .collect::<Result<_, _>>()?;
+    let mine: Vec<(Figure4Advice, bool)> = combos
+        .iter()
+        .zip(&results)
+        .filter(|(c, _)| c.first == chosen.first)
+        .map(|(&c, &ok)| (c, ok))
+        .collect();
+    let name = |x: StateId| s.state_name(x).to_string();
+    Ok(AdviceChoice {
+        final_reward: r,
+        first_candidates: firsts.len(),
+        first_through: bs.iter().filter(|b| b.is_some()).count(),
+        second_candidates: mine.len(),
+        three_paths: mine.iter().filter(|m| m.1).count(),
+        reproducing: mine
+            .iter()
+            .filter(|m| m.1)
+            .map(|(c, _)| (name(c.second.0), name(c.second.1)))
+            .collect(),
+        chosen_reproduces: mine.iter().any(|(c, ok)| *ok && c.second == chosen.second),
+        all_combinations: combos.len(),
+        all_three_paths: results.iter().filter(|&&x| x).count(),
+    })
 }

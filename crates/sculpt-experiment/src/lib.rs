@@ -10,16 +10,21 @@
 //!   f₂, each with its route (via-points, ending, controller cells) and its
 //!   true value; the advised pairs' `r_v` and `Q` sweep by sweep (Figures 5
 //!   and 6).
-//! - [`Study`] per world: "advice speeds up learning" measured by the
-//!   greedy route's true value (within 1 % of the reference for good), with
-//!   P known (sweeps, both update modes, to the criterion and to the
-//!   tolerance) and P learnt (executions; censored statistics:
-//!   Kaplan–Meier curves, medians and quartiles, settled fractions with
-//!   Wilson intervals, log-rank and Fisher tests).
-//! - [`Fading`]: incorrect advice towards an unreliable controller, P learnt.
+//! - [`AdviceChoice`] at each `R`: the candidates for the two pieces of
+//!   advice and how many of them reproduce Figure 4.
+//! - [`Study`] per world: "advice speeds up learning" measured without a
+//!   threshold, against each condition's reference route — cumulative
+//!   regret and time to the reference route, with P known (sweeps, both
+//!   update modes, against the floor no learner can beat) and P learnt
+//!   (executions, every seed's [`Trace`]; conditions paired by seed and
+//!   compared by the Wilcoxon signed-rank and sign tests with bootstrap
+//!   intervals, Holm-corrected across the run; "within x %" only as a
+//!   sensitivity table; robustness at other budgets and with a decaying ε).
+//! - [`Fading`]: incorrect advice towards an unreliable controller, P
+//!   learnt, against unadvised runs with the same seeds.
 //! - [`Smoothing`]: α_v from 0.05 to 1, oscillation and sweeps.
-//! - [`Claim`]s, each with its [`ClaimId`], scope, verdict, evidence and
-//!   numbers, and the [`ScaleRow`] table: which claim holds at which `R`.
+//! - [`Claim`]s, each with its [`ClaimId`], scope, [`Verdict`], evidence
+//!   and numbers, and the [`ScaleRow`] table: which verdict at which `R`.
 //!
 //! Everything is deterministic given the seeds in [`Config`]; runs are
 //! parallel over seeds (rayon) and collected in seed order.
@@ -34,7 +39,7 @@
 //! let config = Config { final_rewards: vec![1.0], ..Config::quick() };
 //! let run = PaperRun::run(&Inputs { paper: &paper, adversarial: &adversarial, more: vec![] }, &config, &|_, _, _| {})?;
 //! for claim in &run.claims {
-//!     println!("{:?} ({}): {}", claim.id, claim.scope, claim.holds);
+//!     println!("{:?} ({}): {}", claim.id, claim.scope, claim.verdict.word());
 //! }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
@@ -49,20 +54,25 @@ mod route;
 mod smoothing;
 mod speedup;
 pub mod stats;
+mod trace;
 pub mod worlds;
 
-pub use crate::claim::{Claim, ClaimId, Measure};
+pub use crate::claim::{Claim, ClaimId, Measure, Verdict};
 pub use crate::error::ExperimentError;
 pub use crate::fading::{Fading, FadingPoint, RECOMMENDATIONS, UNRELIABLE, fading};
 pub use crate::figure4::{
-    Figure4, Figure4Advice, HistoryPoint, PhaseRecord, bounds_hold, figure4, loop_free,
+    AdviceChoice, Figure4, Figure4Advice, HistoryPoint, PhaseRecord, advice_choice, bounds_hold,
+    figure4, loop_free,
 };
 pub use crate::route::Route;
 pub use crate::smoothing::{ALPHAS, SWEEP_BUDGET, Smoothing, SmoothingRow, found_case, smoothing};
 pub use crate::speedup::{
-    ALONG_A, ALPHA, Budget, Comparison, Condition, ConditionResult, NO_ADVICE, Setting, Study,
-    TUNING, WITHIN, along, study,
+    ALONG_A, ALPHA, Budget, Comparison, Condition, ConditionResult, EQUIVALENCE_MARGIN, FinalRoute,
+    KnownRun, NO_ADVICE, PairedRegret, PairedTime, RESAMPLES, Robustness, RobustnessRow,
+    SENSITIVITY, Schedule, SeedOutcome, SensitivityCell, Setting, Study, TUNING, WINDOW, along,
+    study,
 };
+pub use crate::trace::{Criterion, Horizon, RouteSpan, Trace};
 pub use sculpt_scenario::RouteEnd;
 
 use sculpt_advice::Advice;
@@ -97,6 +107,8 @@ pub struct Provenance {
 pub struct Config {
     /// The speed-up studies' budget.
     pub budget: Budget,
+    /// The robustness runs (other budgets, a decaying ε) at the first `R`.
+    pub robustness: Robustness,
     /// The final rewards of the scale table (the first is the headline).
     pub final_rewards: Vec<f64>,
     /// Seeds of the fading study.
@@ -114,6 +126,7 @@ impl Config {
     pub fn paper() -> Config {
         Config {
             budget: Budget::DEFAULT,
+            robustness: Robustness::paper(),
             final_rewards: vec![1.0, 10.0, 100.0],
             fading_seeds: 100,
             smoothing_runs: 100,
@@ -128,6 +141,10 @@ impl Config {
             budget: Budget {
                 seeds: 20,
                 ..Budget::DEFAULT
+            },
+            robustness: Robustness {
+                seeds: 10,
+                ..Robustness::paper()
             },
             fading_seeds: 10,
             smoothing_runs: 10,
@@ -166,7 +183,7 @@ pub struct ScaleRow {
     pub scope: String,
     /// Verdict per final reward of [`Config::final_rewards`] (`None`: not
     /// measured at that `R`).
-    pub holds: Vec<Option<bool>>,
+    pub verdicts: Vec<Option<Verdict>>,
 }
 
 /// Everything at one final reward.
@@ -184,6 +201,9 @@ pub struct AtScale {
     pub fading: Fading,
     /// The smoothing study.
     pub smoothing: Smoothing,
+    /// How Figure 4's advice was chosen: the candidates and how many
+    /// reproduce it.
+    pub advice_choice: AdviceChoice,
     /// The claims at this `R`.
     pub claims: Vec<Claim>,
 }
@@ -283,12 +303,17 @@ impl PaperRun {
                 expected: "one or more finite final rewards > 0",
             });
         }
-        let scales = config
+        let mut scales = config
             .final_rewards
             .iter()
-            .map(|&r| at_scale(inputs, config, advice, r, progress))
+            .enumerate()
+            .map(|(i, &r)| at_scale(inputs, config, advice, r, i == 0, progress))
             .collect::<Result<Vec<_>, _>>()?;
-        let more_studies = more_studies(inputs, config, progress)?;
+        let mut more_studies = more_studies(inputs, config, progress)?;
+        holm_family(&mut scales, &mut more_studies);
+        for sc in &mut scales {
+            sc.claims = scale_claims(inputs, sc);
+        }
         let mut claims = scales[0].claims.clone();
         claims.extend(
             more_studies
@@ -313,12 +338,14 @@ fn at_scale(
     config: &Config,
     advice: Figure4Advice,
     r: f64,
+    headline: bool,
     progress: Progress<'_>,
 ) -> Result<AtScale, ExperimentError> {
     let s = inputs.paper;
     let tag = format!("R = {r}");
     progress(&format!("{tag}: Figure 4"), 0, 1);
     let fig = figure4(s, r)?;
+    let advice_choice = advice_choice(s, r)?;
     let set = setting("paper world", s, r)?;
     let optimal = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
     let tuning = Advice::Pair {
@@ -327,9 +354,13 @@ fn at_scale(
     };
     let conditions = conditions(&optimal, Some(tuning));
     let label = format!("{tag}: speed-up, paper world");
-    let paper_study = study(&set, &conditions, &config.budget, &|d, n| {
-        progress(&label, d, n)
-    })?;
+    let paper_study = study(
+        &set,
+        &conditions,
+        &config.budget,
+        headline.then_some(&config.robustness),
+        &|d, n| progress(&label, d, n),
+    )?;
     progress(&format!("{tag}: fading"), 0, 1);
     let fading_budget = Budget {
         seeds: config.fading_seeds,
@@ -343,16 +374,6 @@ fn at_scale(
         .collect();
     let smoothing = smoothing(&set, &pair_advice, config.smoothing_runs)?;
     let adversarial = adversarial(inputs.adversarial, r)?;
-    let mut claims = fig.claims(s);
-    claims.push(adversarial_claim(&adversarial, fig.optimal_value, r));
-    claims.extend(paper_study.claims());
-    claims.extend(fading.claims());
-    claims.extend(smoothing.claims());
-    for c in &mut claims {
-        if !c.scope.contains("R = ") {
-            c.scope = format!("{}, {tag}", c.scope);
-        }
-    }
     Ok(AtScale {
         final_reward: r,
         figure4: fig,
@@ -360,8 +381,47 @@ fn at_scale(
         paper_study,
         fading,
         smoothing,
-        claims,
+        advice_choice,
+        claims: Vec::new(),
     })
+}
+
+/// Holm's correction across the run's P-learnt tests: every comparison of
+/// every study, except speed-ups whose baseline is at the floor (those are
+/// not tested).
+fn holm_family(scales: &mut [AtScale], more: &mut [Study]) {
+    let mut family: Vec<&mut Comparison> = scales
+        .iter_mut()
+        .map(|sc| &mut sc.paper_study)
+        .chain(more.iter_mut())
+        .flat_map(|st| st.comparisons.iter_mut())
+        .filter(|c| c.tested())
+        .collect();
+    let p: Vec<f64> = family.iter().map(|c| c.regret.wilcoxon.p).collect();
+    for (c, adjusted) in family.iter_mut().zip(stats::holm(&p)) {
+        c.regret.p_holm = Some(adjusted);
+    }
+}
+
+/// The claims of one scale, in report order.
+fn scale_claims(inputs: &Inputs<'_>, sc: &AtScale) -> Vec<Claim> {
+    let r = sc.final_reward;
+    let tag = format!("R = {r}");
+    let mut claims = sc.figure4.claims(inputs.paper);
+    claims.push(adversarial_claim(
+        &sc.adversarial,
+        sc.figure4.optimal_value,
+        r,
+    ));
+    claims.extend(sc.paper_study.claims());
+    claims.extend(sc.fading.claims());
+    claims.extend(sc.smoothing.claims());
+    for c in &mut claims {
+        if !c.scope.contains("R = ") {
+            c.scope = format!("{}, {tag}", c.scope);
+        }
+    }
+    claims
 }
 
 /// The speed-up conditions: no advice, advice along the best route (the
@@ -441,9 +501,13 @@ fn more_studies(
             let optimal = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)?;
             let conditions = conditions(&optimal, None);
             let label = format!("speed-up, {}", set.name);
-            study(set, &conditions, &config.budget, &|d, n| {
-                progress(&label, d, n)
-            })
+            study(
+                set,
+                &conditions,
+                &config.budget,
+                Some(&config.robustness),
+                &|d, n| progress(&label, d, n),
+            )
         })
         .collect()
 }
@@ -487,7 +551,7 @@ fn adversarial_claim(a: &PhaseRecord, optimal: f64, r: f64) -> Claim {
     Claim {
         id: ClaimId::IncorrectAdviceKeepsTask,
         scope: format!("paper world, P known, advice into the dead end and backwards, R = {r}"),
-        holds: a.route.reaches_goal() && a.loop_free,
+        verdict: crate::Verdict::of(a.route.reaches_goal() && a.loop_free),
         evidence: format!(
             "after the advice: {} ({}), worth {:.4} against the optimal {:.4} ({:.1} % less): the target is reached, the route is {}",
             a.route.text(),
@@ -523,12 +587,12 @@ fn scale_table(scales: &[AtScale]) -> Vec<ScaleRow> {
                     rows.push(ScaleRow {
                         id: c.id,
                         scope,
-                        holds: vec![None; scales.len()],
+                        verdicts: vec![None; scales.len()],
                     });
                     rows.last_mut().expect("just pushed")
                 }
             };
-            row.holds[i] = Some(c.holds);
+            row.verdicts[i] = Some(c.verdict);
         }
     }
     rows

@@ -331,7 +331,7 @@ impl Smoothing {
             Claim {
                 id: ClaimId::SmoothingPreventsOscillation,
                 scope: format!("{} and random graphs, P known, how often", self.world),
-                holds: osc(one) > 0 && osc(default) == 0,
+                verdict: crate::Verdict::of(osc(one) > 0 && osc(default) == 0),
                 evidence: format!(
                     "runs not converged within {SWEEP_BUDGET} sweeps, α_v = 1 against 0.1: {} and {} of {runs} (random advice on the world {} and {} of {}; random tasks on random graphs {} and {} of {}; the paper's advice {} and {}, in {} and {} sweeps)",
                     osc(one),
@@ -352,9 +352,11 @@ impl Smoothing {
             Claim {
                 id: ClaimId::SmoothingPreventsOscillation,
                 scope: "a task that oscillates without smoothing exists".into(),
-                holds: (osc(one) > 0 || !one.found_case_converged)
-                    && default.found_case_converged
-                    && osc(default) == 0,
+                verdict: crate::Verdict::of(
+                    (osc(one) > 0 || !one.found_case_converged)
+                        && default.found_case_converged
+                        && osc(default) == 0,
+                ),
                 evidence: format!(
                     "the case the property tests found (5 states, two states to avoid, advice into them ×7 and ×8): α_v = 1 {}, α_v = 0.1 {}",
                     word(one.found_case_converged),

@@ -1,16 +1,32 @@
-//! Statistics for censored counts: learning runs that may not settle within
-//! their budget. Every summary here treats a run that never settled as
-//! *censored* at its budget (we know only that it would take longer), never
-//! as a number to average: Kaplan–Meier survival curves, quantiles read off
-//! them, the settled fraction with a Wilson interval, and two tests of "no
-//! difference": the log-rank test on the whole curves and Fisher's exact
-//! test on the settled fractions.
+//! Statistics for learning runs: censored times (runs that may not reach
+//! their reference within the budget) and paired per-seed measures (the
+//! conditions of a study share their seeds, so seed `i` of one condition and
+//! seed `i` of another form a pair).
 //!
-//! Numerics: the Kaplan–Meier estimator and Fisher's test are exact (up to
-//! rounding; Fisher's test sums hypergeometric probabilities in log space,
-//! relative error about 1e-12). The log-rank p-value uses the χ²(1)
-//! approximation through [`erfc`] (absolute error below 1e-12).
+//! - Censored times: Kaplan–Meier survival curves, quantiles read off them,
+//!   the settled fraction with a Wilson interval; the log-rank and Fisher
+//!   tests for *independent* groups.
+//! - Paired measures: the Wilcoxon signed-rank test, the exact sign test
+//!   (for censored pairs, on the pairs whose order is known), a seeded
+//!   percentile bootstrap over pairs for intervals, Holm's correction
+//!   across a family of tests, and quantiles of plain numbers.
+//!
+//! Conventions: quantiles of plain numbers interpolate linearly between
+//! order statistics (Hyndman and Fan's type 7, numpy's and R's default), so
+//! the median of an even count is the mean of the two middle values; a
+//! Kaplan–Meier quantile is the first time at which the curve falls to
+//! `1 − q` or below. p-values are two-sided.
+//!
+//! Numerics: the Kaplan–Meier estimator, Fisher's test, the sign test and
+//! the signed-rank test's exact distribution (up to 50 non-zero pairs
+//! without ties) are exact up to rounding (Fisher's test and the sign test
+//! sum probabilities in log space, relative error about 1e-12). The
+//! log-rank test and the signed-rank test's large-sample form use the
+//! normal approximation through [`erfc`] (absolute error below 1e-12).
+//! The bootstrap is a Monte Carlo estimate: deterministic given its seed.
 
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::Serialize;
 
 /// One run's outcome: settled after `time` (executions, sweeps), or still
@@ -255,6 +271,229 @@ pub fn erfc(x: f64) -> f64 {
     }
 }
 
+/// The `q`-quantile of `xs` (any order, no NaN), `q ∈ [0, 1]`, by linear
+/// interpolation between order statistics (type 7); `None` for no numbers.
+pub fn quantile(xs: &[f64], q: f64) -> Option<f64> {
+    if xs.is_empty() {
+        return None;
+    }
+    let mut sorted = xs.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    Some(quantile_sorted(&sorted, q))
+}
+
+fn quantile_sorted(sorted: &[f64], q: f64) -> f64 {
+    let h = (sorted.len() - 1) as f64 * q.clamp(0.0, 1.0);
+    let (lo, frac) = (h.floor() as usize, h - h.floor());
+    match sorted.get(lo + 1) {
+        Some(&next) if frac > 0.0 => sorted[lo] + frac * (next - sorted[lo]),
+        _ => sorted[lo],
+    }
+}
+
+/// Median and quartiles of plain (uncensored) numbers, type 7.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Quartiles {
+    /// The first quartile.
+    pub q1: f64,
+    /// The median.
+    pub median: f64,
+    /// The third quartile.
+    pub q3: f64,
+}
+
+impl Quartiles {
+    /// The quartiles of `xs`; `None` for no numbers.
+    pub fn of(xs: &[f64]) -> Option<Quartiles> {
+        if xs.is_empty() {
+            return None;
+        }
+        let mut sorted = xs.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        Some(Quartiles {
+            q1: quantile_sorted(&sorted, 0.25),
+            median: quantile_sorted(&sorted, 0.5),
+            q3: quantile_sorted(&sorted, 0.75),
+        })
+    }
+}
+
+/// The Wilcoxon signed-rank test of "the paired differences are symmetric
+/// about 0".
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SignedRank {
+    /// Pairs with a non-zero difference (zeros are dropped: Wilcoxon's
+    /// convention).
+    pub n: usize,
+    /// The sum of the ranks of the positive differences (midranks for
+    /// ties of `|d|`).
+    pub w_plus: f64,
+    /// The normal score of `w_plus` (with the tie correction of the
+    /// variance; no continuity correction), `0` when `n = 0`.
+    pub z: f64,
+    /// Two-sided p.
+    pub p: f64,
+    /// Whether `p` is from the exact distribution (`n ≤ 50`, no ties) or
+    /// the normal approximation.
+    pub exact: bool,
+}
+
+/// The Wilcoxon signed-rank test on paired differences `d` (no NaN). Exact
+/// for up to 50 non-zero differences without ties, else the normal
+/// approximation; agrees with `scipy.stats.wilcoxon(d)` (its defaults).
+pub fn wilcoxon_signed_rank(d: &[f64]) -> SignedRank {
+    let mut nz: Vec<f64> = d.iter().copied().filter(|&x| x != 0.0).collect();
+    let n = nz.len();
+    if n == 0 {
+        return SignedRank {
+            n: 0,
+            w_plus: 0.0,
+            z: 0.0,
+            p: 1.0,
+            exact: true,
+        };
+    }
+    nz.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+    let (mut w_plus, mut ties_term, mut tied) = (0.0, 0.0, false);
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && nz[j + 1].abs() == nz[i].abs() {
+            j += 1;
+        }
+        // Ranks i+1 ..= j+1 share their mean.
+        let rank = (i + j + 2) as f64 / 2.0;
+        let t = (j - i + 1) as f64;
+        if t > 1.0 {
+            tied = true;
+            ties_term += t * t * t - t;
+        }
+        w_plus += rank * nz[i..=j].iter().filter(|&&x| x > 0.0).count() as f64;
+        i = j + 1;
+    }
+    let nf = n as f64;
+    let mean = nf * (nf + 1.0) / 4.0;
+    let var = nf * (nf + 1.0) * (2.0 * nf + 1.0) / 24.0 - ties_term / 48.0;
+    let z = if var > 0.0 {
+        (w_plus - mean) / var.sqrt()
+    } else {
+        0.0
+    };
+    let exact = n <= 50 && !tied;
+    let p = if exact {
+        signed_rank_exact_p(n, w_plus.round() as usize)
+    } else if var > 0.0 {
+        erfc(z.abs() / std::f64::consts::SQRT_2)
+    } else {
+        1.0
+    };
+    SignedRank {
+        n,
+        w_plus,
+        z,
+        p: p.min(1.0),
+        exact,
+    }
+}
+
+/// Two-sided exact p of `W⁺ = w` with `n` untied non-zero differences:
+/// `2 · min(P(W⁺ ≤ w), P(W⁺ ≥ w))`, the counts of subsets of `1..=n` by sum.
+fn signed_rank_exact_p(n: usize, w: usize) -> f64 {
+    let max = n * (n + 1) / 2;
+    let mut ways = vec![0f64; max + 1];
+    ways[0] = 1.0;
+    for r in 1..=n {
+        for s in (r..=max).rev() {
+            ways[s] += ways[s - r];
+        }
+    }
+    let total = 2f64.powi(n as i32);
+    let below: f64 = ways[..=w.min(max)].iter().sum();
+    let above: f64 = ways[w.min(max)..].iter().sum();
+    (2.0 * below.min(above) / total).min(1.0)
+}
+
+/// The exact two-sided sign test: of `plus + minus` pairs whose order is
+/// known, `plus` went one way; `p = min(1, 2 · P(X ≤ min(plus, minus)))`
+/// with `X ~ Binomial(plus + minus, 1/2)`. `1` when no pair is ordered.
+pub fn sign_test(plus: usize, minus: usize) -> f64 {
+    let n = plus + minus;
+    if n == 0 {
+        return 1.0;
+    }
+    let lf = log_factorials(n);
+    let k = plus.min(minus);
+    let ln_half_n = n as f64 * 0.5f64.ln();
+    let tail: f64 = (0..=k)
+        .map(|x| (lf[n] - lf[x] - lf[n - x] + ln_half_n).exp())
+        .sum();
+    (2.0 * tail).min(1.0)
+}
+
+/// A seeded percentile bootstrap over `n` paired units: `resamples` times,
+/// `n` units drawn with replacement (their indices given to `statistic`);
+/// the interval between the `(1 − level)/2` and `(1 + level)/2` quantiles
+/// of the statistic (type 7). Statistics that come out infinite or NaN in a
+/// resample (a median not reached) are kept in order (NaN sorts last), so
+/// an interval may be open-ended. `None` for `n = 0`.
+pub fn bootstrap_interval(
+    n: usize,
+    statistic: &dyn Fn(&[usize]) -> f64,
+    level: f64,
+    resamples: usize,
+    seed: u64,
+) -> Option<(f64, f64)> {
+    if n == 0 || resamples == 0 {
+        return None;
+    }
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut idx = vec![0usize; n];
+    let mut stats: Vec<f64> = (0..resamples)
+        .map(|_| {
+            for i in &mut idx {
+                *i = rng.random_range(0..n);
+            }
+            statistic(&idx)
+        })
+        .collect();
+    stats.sort_by(f64::total_cmp);
+    let tail = (1.0 - level) / 2.0;
+    Some((
+        quantile_sorted(&stats, tail),
+        quantile_sorted(&stats, 1.0 - tail),
+    ))
+}
+
+/// Holm's step-down adjustment of the p-values of a family of tests (any
+/// order; the adjusted values come back in the same order): the `i`-th
+/// smallest is multiplied by `m − i` (0-based `i`), made non-decreasing,
+/// capped at 1. It controls the family-wise error rate under any
+/// dependence between the tests.
+pub fn holm(p: &[f64]) -> Vec<f64> {
+    let m = p.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]).then(a.cmp(&b)));
+    let mut adjusted = vec![0.0; m];
+    let mut running: f64 = 0.0;
+    for (i, &k) in order.iter().enumerate() {
+        running = running.max(((m - i) as f64 * p[k]).min(1.0));
+        adjusted[k] = running;
+    }
+    adjusted
+}
+
+/// A p-value as a report prints it: `p = 0.042` from 0.001 up, else in
+/// scientific notation (`p = 3.1e-12`), `p < 1e-300` where it underflows.
+pub fn format_p(p: f64) -> String {
+    if p >= 0.001 {
+        format!("p = {p:.3}")
+    } else if p > 1e-300 {
+        format!("p = {p:.1e}")
+    } else {
+        "p < 1e-300".into()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -359,5 +598,119 @@ mod tests {
             log_rank(&[Outcome::censored(1.0)], &[Outcome::censored(2.0)]),
             (0.0, 1.0)
         );
+    }
+
+    #[test]
+    fn quantiles_interpolate_like_numpy() {
+        // numpy.quantile([1, 2, 3, 4], [0.25, 0.5, 0.75]) = 1.75, 2.5, 3.25.
+        let q = Quartiles::of(&[4.0, 1.0, 3.0, 2.0]).unwrap();
+        assert_eq!((q.q1, q.median, q.q3), (1.75, 2.5, 3.25));
+        let q = Quartiles::of(&[7.0, 1.0, 3.0]).unwrap();
+        assert_eq!((q.q1, q.median, q.q3), (2.0, 3.0, 5.0));
+        assert_eq!(quantile(&[5.0], 0.9), Some(5.0));
+        assert_eq!(quantile(&[], 0.5), None);
+        assert_eq!(quantile(&[1.0, 2.0], 0.0), Some(1.0));
+        assert_eq!(quantile(&[1.0, 2.0], 1.0), Some(2.0));
+    }
+
+    /// `scipy.stats.wilcoxon` (1.x, defaults) on the tied and the large
+    /// example below.
+    const P_TIES: f64 = 0.031_307_797_908_540_22;
+    const P_LARGE: f64 = 0.035_900_123_215_878_11;
+
+    #[test]
+    fn signed_rank_matches_scipy() {
+        // scipy.stats.wilcoxon(d): exact (n ≤ 50, no ties).
+        let d = [1.5, -0.5, 2.0, 3.0, -4.0, 6.0, 7.0, 0.0, 9.0, -1.0];
+        let r = wilcoxon_signed_rank(&d);
+        assert_eq!((r.n, r.exact), (9, true));
+        // Ranks of |d| (zero dropped): 0.5→1, 1→2, 1.5→3, 2→4, 3→5, 4→6,
+        // 6→7, 7→8, 9→9; W⁻ = 1+6+2 = 9, W⁺ = 45 − 9 = 36; scipy's p.
+        assert_eq!(r.w_plus, 36.0);
+        assert!((r.p - 0.128_906_25).abs() < 1e-12, "{}", r.p);
+        // With ties: the normal approximation with the tie correction.
+        let d = [1.0, 1.0, 2.0, -2.0, 3.0, 3.0, 3.0, -1.0, 4.0, 5.0];
+        let r = wilcoxon_signed_rank(&d);
+        assert!(!r.exact);
+        // |d| ranks: 1,1,1 → 2; 2,2 → 4.5; 3,3,3 → 7; W⁻ = 2 + 4.5.
+        assert_eq!(r.w_plus, 48.5);
+        // var = 10·11·21/24 − (24 + 6 + 24)/48; scipy's |z| and p.
+        assert!((r.z - 2.153_138_466_574_267).abs() < 1e-9, "{}", r.z);
+        assert!((r.p - P_TIES).abs() < 1e-12, "{}", r.p);
+        // Large n: the normal approximation.
+        let d: Vec<f64> = (1..=60)
+            .map(|i| if i % 3 == 0 { -(i as f64) } else { i as f64 })
+            .collect();
+        let r = wilcoxon_signed_rank(&d);
+        assert_eq!((r.n, r.exact, r.w_plus), (60, false, 1200.0));
+        assert!((r.p - P_LARGE).abs() < 1e-12, "{}", r.p);
+        let zero = wilcoxon_signed_rank(&[0.0, 0.0]);
+        assert_eq!((zero.n, zero.p), (0, 1.0));
+    }
+
+    #[test]
+    fn signed_rank_exact_tails_by_hand() {
+        // n = 3: sums 0..=6 have 1,1,1,2,1,1,1 subsets of 8; W⁺ = 6 is the
+        // top: p = 2 · 1/8.
+        assert!((signed_rank_exact_p(3, 6) - 0.25).abs() < 1e-15);
+        assert!((signed_rank_exact_p(3, 0) - 0.25).abs() < 1e-15);
+        // W⁺ = 3, the middle: capped at 1.
+        assert_eq!(signed_rank_exact_p(3, 3), 1.0);
+        // W⁺ = 1: P(≤ 1) = 2/8.
+        assert!((signed_rank_exact_p(3, 1) - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn sign_test_is_the_binomial_tail() {
+        // 9 of 10 one way: 2 · (1 + 10) / 1024.
+        assert!((sign_test(9, 1) - 22.0 / 1024.0).abs() < 1e-14);
+        assert!((sign_test(1, 9) - 22.0 / 1024.0).abs() < 1e-14);
+        assert_eq!(sign_test(5, 5), 1.0);
+        assert_eq!(sign_test(0, 0), 1.0);
+        // 0 of 20: 2 / 2²⁰.
+        assert!((sign_test(20, 0) - 2.0 / 1_048_576.0).abs() < 1e-18);
+    }
+
+    #[test]
+    fn holm_by_hand() {
+        // m = 4: sorted 0.01, 0.02, 0.03, 0.5 → 0.04, 0.06, 0.06, 0.5.
+        let adj = holm(&[0.03, 0.5, 0.01, 0.02]);
+        let expect = [0.06, 0.5, 0.04, 0.06];
+        for (a, e) in adj.iter().zip(expect) {
+            assert!((a - e).abs() < 1e-15, "{adj:?}");
+        }
+        assert_eq!(holm(&[0.6, 0.9]), [1.0, 1.0]);
+        assert!(holm(&[]).is_empty());
+    }
+
+    #[test]
+    fn bootstrap_is_seeded_and_covers_the_statistic() {
+        let xs: Vec<f64> = (0..101).map(f64::from).collect();
+        let median = |idx: &[usize]| {
+            let v: Vec<f64> = idx.iter().map(|&i| xs[i]).collect();
+            quantile(&v, 0.5).unwrap()
+        };
+        let a = bootstrap_interval(xs.len(), &median, 0.95, 2000, 7).unwrap();
+        let b = bootstrap_interval(xs.len(), &median, 0.95, 2000, 7).unwrap();
+        assert_eq!(a, b);
+        assert!(
+            a.0 < 50.0 && a.1 > 50.0 && a.0 > 30.0 && a.1 < 70.0,
+            "{a:?}"
+        );
+        // A constant statistic: a zero-width interval.
+        assert_eq!(
+            bootstrap_interval(5, &|_| 2.0, 0.95, 100, 1),
+            Some((2.0, 2.0))
+        );
+        assert_eq!(bootstrap_interval(0, &|_| 2.0, 0.95, 100, 1), None);
+    }
+
+    #[test]
+    fn p_values_are_never_printed_as_zero() {
+        assert_eq!(format_p(0.0421), "p = 0.042");
+        assert_eq!(format_p(0.001), "p = 0.001");
+        assert_eq!(format_p(0.000_31), "p = 3.1e-4");
+        assert_eq!(format_p(0.0), "p < 1e-300");
+        assert_eq!(format_p(1.0), "p = 1.000");
     }
 }

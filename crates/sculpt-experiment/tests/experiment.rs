@@ -2,11 +2,11 @@
 //! made-up study numbers (a verdict must follow its numbers, and say no
 //! when the effect is absent).
 
-use sculpt_experiment::stats::{CensoredSummary, Outcome};
 use sculpt_experiment::{
-    ALONG_A, Budget, ClaimId, Comparison, ConditionResult, ExperimentError, NO_ADVICE, RouteEnd,
-    Study, TUNING, figure4,
+    ALONG_A, Budget, ClaimId, Condition, ExperimentError, NO_ADVICE, Robustness, RouteEnd, Setting,
+    Study, TUNING, Verdict, advice_choice, along, figure4, study,
 };
+use sculpt_learn::optimal_learner;
 use sculpt_scenario::Scenario;
 
 fn scenario(name: &str) -> Scenario {
@@ -57,7 +57,7 @@ fn figure4_at_r1_has_three_different_paths_for_the_papers_reason() {
             .all(|w| w[0].0.abs_diff(w[1].0) <= 1 && w[0].1.abs_diff(w[1].1) <= 1)
     );
     for claim in f.claims(&s) {
-        assert!(claim.holds, "{claim:?}");
+        assert!(claim.holds(), "{claim:?}");
     }
     // (a) is optimal by value, (b) and (c) are worth less.
     assert!((a.true_value - f.optimal_value).abs() < 1e-12);
@@ -78,7 +78,7 @@ fn at_r100_advice_one_cannot_tune_the_route() {
     let f = figure4(&s, 100.0).unwrap();
     assert_eq!(f.phase("b").route.states, f.phase("a").route.states);
     let claims = f.claims(&s);
-    let get = |id| claims.iter().find(|c| c.id == id).unwrap().holds;
+    let get = |id| claims.iter().find(|c| c.id == id).unwrap().holds();
     assert!(!get(ClaimId::AdviceOneGivesB));
     assert!(!get(ClaimId::DiscouragementReroutesC));
     assert!(get(ClaimId::BoundsKeepCLoopFree) && get(ClaimId::LoopWithoutBounds));
@@ -91,79 +91,119 @@ fn a_scenario_of_another_shape_is_refused() {
     assert!(e.to_string().contains("turtlebot3.ron"), "{e}");
 }
 
-fn condition(label: &str, settle: &[Option<f64>], sweeps: usize) -> ConditionResult {
-    let outcomes: Vec<Outcome> = settle
-        .iter()
-        .map(|t| t.map_or(Outcome::censored(1000.0), Outcome::settled))
-        .collect();
-    ConditionResult {
-        label: label.into(),
-        reference_value: 0.5,
-        reference_route: vec![],
-        sweeps_to_criterion: [sweeps, sweeps],
-        sweeps_to_tolerance: [10 * sweeps, 10 * sweeps],
-        executions: CensoredSummary::new(&outcomes),
-    }
-}
-
-fn study(
-    other: &str,
-    fast: &[Option<f64>],
-    slow: &[Option<f64>],
-    p: f64,
-    sweeps: (usize, usize),
-) -> Study {
-    Study {
-        world: "w".into(),
-        size: (3, 4),
-        budget: Budget::DEFAULT,
-        conditions: vec![
-            condition(NO_ADVICE, slow, sweeps.0),
-            condition(other, fast, sweeps.1),
-        ],
-        comparisons: vec![Comparison {
-            baseline: NO_ADVICE.into(),
-            other: other.into(),
-            log_rank: (9.0, p),
-            fisher_p: 0.01,
-        }],
-    }
+/// The paper world's speed-up study, small: 16 seeds of 40 episodes.
+fn small_study(s: &Scenario) -> Study {
+    let p = s.known_probabilities().unwrap();
+    let task = s.task().clone();
+    let optimal = optimal_learner(s.graph(), &task, s.params(), &p).unwrap();
+    let best = optimal.greedy_path(task.start).states;
+    let setting = Setting {
+        name: "paper world".into(),
+        world: s.world(),
+        graph: s.graph(),
+        task,
+        params: s.params(),
+        execution: s.execution().clone(),
+        p,
+    };
+    let advice = sculpt_experiment::Figure4Advice::of(s).unwrap();
+    let conditions = [
+        Condition {
+            label: NO_ADVICE.into(),
+            advice: vec![],
+        },
+        Condition {
+            label: ALONG_A.into(),
+            advice: along(&best),
+        },
+        Condition {
+            label: TUNING.into(),
+            advice: vec![sculpt_advice::Advice::Pair {
+                state: advice.first.0,
+                target: advice.first.1,
+            }],
+        },
+    ];
+    let budget = Budget {
+        seeds: 16,
+        episodes: 40,
+        ..Budget::DEFAULT
+    };
+    let robust = Robustness {
+        seeds: 4,
+        budgets: vec![20, 40],
+        ..Robustness::paper()
+    };
+    study(&setting, &conditions, &budget, Some(&robust), &|_, _| {}).unwrap()
 }
 
 #[test]
-fn speedup_verdicts_follow_the_numbers() {
-    let fast = [Some(5.0), Some(6.0), Some(7.0)];
-    let slow = [Some(50.0), None, None];
-    let get = |st: &Study, id, scope: &str| {
-        st.claims()
-            .into_iter()
+fn the_study_is_deterministic_and_its_per_seed_records_add_up() {
+    let s = scenario("paper.ron");
+    let st = small_study(&s);
+    assert_eq!(st, small_study(&s), "seeded: the same study twice");
+    // The final reward is 3 controllers from the start along (a): no
+    // learner's route can be it before sweep (execution) 3.
+    assert_eq!(st.floor_sweeps, [3, 3]);
+    assert_eq!(st.floor_executions, 3);
+    for c in &st.conditions {
+        assert_eq!(c.seeds.len(), 16);
+        assert_eq!(c.final_routes.iter().map(|f| f.runs).sum::<usize>(), 16);
+        assert!(c.final_routes.iter().filter(|f| f.is_reference).count() <= 1);
+        for o in &c.seeds {
+            assert!(o.regret >= 0.0 && o.final_route < c.final_routes.len());
+            if o.time.settled {
+                assert!(o.time.time >= st.floor_executions as f64, "{o:?}");
+            }
+        }
+        // The summary is the seeds' own.
+        let regrets: Vec<f64> = c.seeds.iter().map(|o| o.regret).collect();
+        assert_eq!(
+            c.regret.median,
+            sculpt_experiment::stats::quantile(&regrets, 0.5).unwrap()
+        );
+        let reached = c.seeds.iter().filter(|o| o.time.settled).count();
+        assert_eq!(c.time.settled, reached);
+        // Within 2 % is looser than the route itself: at least as many
+        // runs get there.
+        assert!(c.sensitivity[3].settled >= c.sensitivity[0].settled);
+    }
+    let tuning = st.condition(TUNING).unwrap();
+    assert_eq!(
+        tuning.reference_route,
+        ["start", "west-office", "hall-w", "hall-s", "target"]
+    );
+    // With P known the route is the reference at the floor without advice:
+    // a speed-up cannot be tested there; tuning can (13 sweeps).
+    let claims = st.claims();
+    let known = |id, scope: &str| {
+        claims
+            .iter()
             .find(|c| c.id == id && c.scope.contains(scope))
             .unwrap()
-            .holds
+            .verdict
     };
-    // Faster and significant: holds. The censored median of the baseline
-    // counts as later than any settled one.
-    let st = study(ALONG_A, &fast, &slow, 0.001, (5, 3));
-    assert!(get(&st, ClaimId::SpeedupExecutions, "P learnt"));
-    assert!(get(&st, ClaimId::SpeedupSweeps, "synchronous"));
-    // Not significant: no, whatever the medians.
-    assert!(!get(
-        &study(ALONG_A, &fast, &slow, 0.2, (5, 3)),
-        ClaimId::SpeedupExecutions,
-        "P learnt"
-    ));
-    // Equal sweeps: no.
-    assert!(!get(
-        &study(ALONG_A, &fast, &slow, 0.001, (3, 3)),
-        ClaimId::SpeedupSweeps,
-        "in place"
-    ));
-    // Tuning costs time when the advised runs are the slow ones.
-    let st = study(TUNING, &slow, &fast, 0.001, (3, 5));
-    assert!(get(&st, ClaimId::TuningCostsTime, "P learnt"));
-    assert!(get(&st, ClaimId::TuningCostsTime, "synchronous"));
-    let st = study(TUNING, &fast, &slow, 0.001, (5, 3));
-    assert!(!get(&st, ClaimId::TuningCostsTime, "P learnt"));
+    assert_eq!(
+        known(ClaimId::SpeedupSweeps, "synchronous"),
+        Verdict::NotTestable
+    );
+    assert_eq!(known(ClaimId::TuningCostsTime, "synchronous"), Verdict::Yes);
+    assert_eq!(tuning.known[0].sweeps_to_route, Some(13));
+    // Robustness rows: per schedule, budget and advised condition.
+    assert_eq!(st.robustness.len(), 2 * 2 * 2);
+}
+
+#[test]
+fn the_advice_choice_is_disclosed_and_the_chosen_advice_reproduces_at_r1_only() {
+    let s = scenario("paper.ron");
+    let one = advice_choice(&s, 1.0).unwrap();
+    assert!(one.chosen_reproduces, "{one:?}");
+    assert!(one.three_paths >= 1 && one.three_paths <= one.second_candidates);
+    assert!(one.reproducing.contains(&("hall-w".into(), "start".into())));
+    assert!(one.first_through <= one.first_candidates);
+    let hundred = advice_choice(&s, 100.0).unwrap();
+    assert!(!hundred.chosen_reproduces);
+    assert_eq!(hundred.all_three_paths, 0);
 }
 
 #[test]

@@ -303,6 +303,24 @@ impl Exploration {
         sim: &mut Simulator<'_>,
         episodes: usize,
     ) -> Result<Episodes, LearnError> {
+        self.run_observed(learner, sim, episodes, &mut |_| {})
+    }
+
+    /// [`Exploration::run`], calling `observe` with the learner after every
+    /// execution (once its sweeps are done): the hook for measures taken
+    /// execution by execution, such as cumulative regret. Observing does
+    /// not change the exploration: `run_observed` with any observer does
+    /// exactly what `run` does.
+    ///
+    /// # Errors
+    /// As [`Exploration::run`].
+    pub fn run_observed(
+        &mut self,
+        learner: &mut TaskLearner<'_>,
+        sim: &mut Simulator<'_>,
+        episodes: usize,
+        observe: &mut dyn FnMut(&TaskLearner<'_>),
+    ) -> Result<Episodes, LearnError> {
         let (world, graph) = (sim.world(), learner.graph());
         if graph.pair_count() != world.controller_count()
             || graph.states() != world.via_point_count()
@@ -319,7 +337,7 @@ impl Exploration {
             executions_after: Vec::with_capacity(episodes),
         };
         for _ in 0..episodes {
-            self.episode(learner, sim)?;
+            self.episode(learner, sim, observe)?;
             self.episodes += 1;
             done.paths
                 .push(learner.greedy_path(learner.task().start).states);
@@ -334,6 +352,7 @@ impl Exploration {
         &mut self,
         learner: &mut TaskLearner<'_>,
         sim: &mut Simulator<'_>,
+        observe: &mut dyn FnMut(&TaskLearner<'_>),
     ) -> Result<(), LearnError> {
         let graph = learner.graph();
         let mut p = match self.p.take() {
@@ -355,6 +374,7 @@ impl Exploration {
             for _ in 0..self.sweeps_per_step {
                 learner.sweep(&p)?;
             }
+            observe(learner);
         }
         self.p = Some(p);
         Ok(())
@@ -408,6 +428,29 @@ impl Exploration {
             Some(p) => p.clone(),
             None => self.counts.probabilities(graph),
         }
+    }
+
+    /// Sets ε for the episodes still to run (a decaying schedule calls
+    /// this between runs).
+    ///
+    /// # Errors
+    /// [`LearnError::InvalidParameter`] if ε is not a probability; ε is
+    /// then unchanged.
+    pub fn set_epsilon(&mut self, epsilon: f64) -> Result<(), LearnError> {
+        if !(0.0..=1.0).contains(&epsilon) {
+            return Err(LearnError::InvalidParameter {
+                name: "epsilon",
+                value: epsilon,
+                expected: "a probability in [0, 1]",
+            });
+        }
+        self.epsilon = epsilon;
+        Ok(())
+    }
+
+    /// ε now.
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
     }
 
     /// Episodes run so far.

@@ -93,8 +93,10 @@ fn fresh<'w>(
     }
 }
 
-/// Everything learnt, bit for bit.
-fn learnt(l: &TaskLearner<'_>) -> Vec<(u64, u64, i64)> {
+/// Everything learnt, bit for bit: `(Q, r_v, bias)` per pair.
+type Learnt = Vec<(u64, u64, i64)>;
+
+fn learnt(l: &TaskLearner<'_>) -> Learnt {
     (0..l.graph().pair_count())
         .map(|k| {
             let k = PairId(k as u32);
@@ -268,4 +270,76 @@ fn bad_parameters_are_refused() {
     let mut exploration =
         Exploration::new(&world, counts, Target::States, &ExploreParams::DEFAULT).unwrap();
     assert!(exploration.run(&mut learner, &mut sim, 1).is_err());
+}
+
+/// The observer sees every execution once, after its sweep, and changes
+/// nothing: the observed run equals the plain one, and the last learner it
+/// saw is the learner the run leaves.
+#[test]
+fn the_observer_sees_each_execution_after_its_sweep() {
+    let world = world();
+    let graph = graph_of(&world);
+    let params = ExploreParams {
+        epsilon: 0.3,
+        episodes: 0,
+        max_steps: 12,
+        sweeps_per_step: 2,
+        seed: 11,
+    };
+    let mut plain = fresh(&world, &graph, Target::States, &params, 3);
+    let unobserved = plain
+        .exploration
+        .run(&mut plain.learner, &mut plain.sim, 15)
+        .unwrap();
+    let mut watched = fresh(&world, &graph, Target::States, &params, 3);
+    let sweeps_before = watched.learner.sweeps();
+    let mut seen: Vec<(usize, Learnt)> = Vec::new();
+    let observed = watched
+        .exploration
+        .run_observed(&mut watched.learner, &mut watched.sim, 15, &mut |l| {
+            seen.push((l.sweeps(), learnt(l)))
+        })
+        .unwrap();
+    assert_eq!(observed, unobserved);
+    assert_eq!(watched.exploration, plain.exploration);
+    let executions = watched.exploration.counts().executions() as usize;
+    assert!(executions > 15, "{executions}");
+    assert_eq!(seen.len(), executions);
+    // Two sweeps after each execution, observed after both.
+    for (i, (sweeps, _)) in seen.iter().enumerate() {
+        assert_eq!(*sweeps, sweeps_before + 2 * (i + 1));
+    }
+    assert_eq!(seen.last().unwrap().1, learnt(&watched.learner));
+}
+
+#[test]
+fn epsilon_can_be_changed_between_runs_and_is_checked() {
+    let world = world();
+    let graph = graph_of(&world);
+    let params = ExploreParams {
+        epsilon: 0.5,
+        episodes: 0,
+        max_steps: 12,
+        sweeps_per_step: 1,
+        seed: 2,
+    };
+    let mut run = fresh(&world, &graph, Target::States, &params, 3);
+    assert_eq!(run.exploration.epsilon(), 0.5);
+    assert!(run.exploration.set_epsilon(1.5).is_err());
+    assert!(run.exploration.set_epsilon(f64::NAN).is_err());
+    assert_eq!(run.exploration.epsilon(), 0.5);
+    run.exploration.set_epsilon(0.0).unwrap();
+    // With ε = 0 every execution is greedy: after the route is learnt, an
+    // episode follows it exactly.
+    run.exploration
+        .run(&mut run.learner, &mut run.sim, 30)
+        .unwrap();
+    assert_eq!(run.exploration.epsilon(), 0.0);
+    let mut other = fresh(&world, &graph, Target::States, &params, 3);
+    other
+        .exploration
+        .run(&mut other.learner, &mut other.sim, 30)
+        .unwrap();
+    // ε matters: 0 and 0.5 explore differently.
+    assert_ne!(run.exploration, other.exploration);
 }
