@@ -22,6 +22,7 @@ use crate::{Failure, flags};
 const PAPER: &str = include_str!("../../scenarios/paper.ron");
 const ADVERSARIAL: &str = include_str!("../../scenarios/adversarial.ron");
 const TURTLEBOT: &str = include_str!("../../scenarios/turtlebot3.ron");
+const GENERATED: &str = include_str!("../../scenarios/generated.ron");
 
 /// The committed golden report and Figure 4, relative to the project root.
 const GOLDEN: &str = "docs/golden/report.json";
@@ -52,10 +53,14 @@ impl flags::ReproducePaper {
             parse(ADVERSARIAL, "adversarial.ron")?,
         );
         let turtlebot = parse(TURTLEBOT, "turtlebot3.ron")?;
+        let generated = parse(GENERATED, "generated.ron")?;
         let inputs = Inputs {
             paper: &paper,
             adversarial: &adversarial,
-            more: vec![("TurtleBot3 world", &turtlebot)],
+            more: vec![
+                ("TurtleBot3 world", &turtlebot),
+                ("generated world (seed 1)", &generated),
+            ],
         };
         let bar = progress_bar();
         let run = PaperRun::run(&inputs, &config, &|what, done, of| {

@@ -87,7 +87,9 @@ pub struct Inputs<'a> {
     /// Incorrect advice on the same world (P known).
     pub adversarial: &'a Scenario,
     /// More worlds for the speed-up study: `(name, scenario)` with P known
-    /// (its execution model is the truth the learner explores).
+    /// (its execution model is the truth the learner explores), e.g. the
+    /// TurtleBot3 map and the generated world (`scenarios/generated.ron`,
+    /// [`worlds::Generated::scenario`]).
     pub more: Vec<(&'a str, &'a Scenario)>,
 }
 
@@ -115,8 +117,6 @@ pub struct Config {
     pub fading_seeds: usize,
     /// Random timelines per α_v in the smoothing study.
     pub smoothing_runs: usize,
-    /// Seed of the generated world.
-    pub generated_seed: u64,
     /// Provenance, copied into the run.
     pub provenance: Provenance,
 }
@@ -130,7 +130,6 @@ impl Config {
             final_rewards: vec![1.0, 10.0, 100.0],
             fading_seeds: 100,
             smoothing_runs: 100,
-            generated_seed: 1,
             provenance: Provenance::default(),
         }
     }
@@ -471,30 +470,11 @@ fn more_studies(
     progress: Progress<'_>,
 ) -> Result<Vec<Study>, ExperimentError> {
     let r = config.final_rewards[0];
-    let generated = worlds::generated(config.generated_seed)?;
-    let gen_task = sculpt_learn::Task::reach(
-        sculpt_advice::StateId(generated.world.via_point_id(generated.start)?.0),
-        sculpt_advice::StateId(generated.world.via_point_id(generated.target)?.0),
-    );
-    let gen_p =
-        sculpt_learn::model_probabilities(&generated.world, &generated.graph, &generated.execution)
-            .expect("a stated model");
-    let mut settings = Vec::new();
-    for (name, sc) in &inputs.more {
-        settings.push(setting(name, sc, r)?);
-    }
-    settings.push(Setting {
-        name: format!("generated world (seed {})", generated.seed),
-        world: &generated.world,
-        graph: &generated.graph,
-        task: sculpt_learn::Task {
-            final_reward: r,
-            ..gen_task
-        },
-        params: inputs.paper.params(),
-        execution: generated.execution.clone(),
-        p: gen_p,
-    });
+    let settings = inputs
+        .more
+        .iter()
+        .map(|(name, sc)| setting(name, sc, r))
+        .collect::<Result<Vec<_>, _>>()?;
     settings
         .iter()
         .map(|set| {

@@ -340,7 +340,10 @@ pub struct SignedRank {
 
 /// The Wilcoxon signed-rank test on paired differences `d` (no NaN). Exact
 /// for up to 50 non-zero differences without ties, else the normal
-/// approximation; agrees with `scipy.stats.wilcoxon(d)` (its defaults).
+/// approximation. Agrees with `scipy.stats.wilcoxon(d)`: with its defaults
+/// when `d` has no zeros; with zeros, with `method="exact"` in the exact
+/// range (scipy's default then switches to the normal approximation,
+/// while here the exact law of the non-zero differences is used).
 pub fn wilcoxon_signed_rank(d: &[f64]) -> SignedRank {
     let mut nz: Vec<f64> = d.iter().copied().filter(|&x| x != 0.0).collect();
     let n = nz.len();

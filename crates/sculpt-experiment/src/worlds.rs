@@ -7,6 +7,7 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use sculpt_advice::Graph;
 use sculpt_grid::{Cell, Grid, Occupancy, Tiling};
+use sculpt_scenario::{NamedCheck, Scenario};
 use sculpt_topo::{ExecutionModel, PointSpec, World, WorldConfig, auto_linkage};
 
 use crate::ExperimentError;
@@ -25,6 +26,10 @@ pub struct Generated {
     pub execution: ExecutionModel,
     /// The seed the layout was drawn with.
     pub seed: u64,
+    /// Its occupancy grid (150×150 cells).
+    pub grid: Grid,
+    /// Every via-point, in the world's order (linkage ones last).
+    pub points: Vec<PointSpec>,
 }
 
 const SIDE: usize = 150;
@@ -100,6 +105,8 @@ pub fn generated(seed: u64) -> Result<Generated, ExperimentError> {
                 target: "target",
                 execution: ExecutionModel::LengthDecay { per_cell: 0.99 },
                 seed,
+                grid,
+                points,
             });
         }
     }
@@ -107,4 +114,38 @@ pub fn generated(seed: u64) -> Result<Generated, ExperimentError> {
         name: "seed",
         expected: "a seed whose layouts connect start and target within 64 attempts",
     })
+}
+
+impl Generated {
+    /// The world as a scenario a user can replay (`scenarios/generated.ron`
+    /// is `generated(1)?.scenario()?.to_ron(..)`): the grid inline, every
+    /// via-point by name and cell (linkage ones too, automatic linkage
+    /// off, so the world is built exactly as here), the task from start to
+    /// target, the paper's learning parameters with P known as the true
+    /// model, and one converged phase expected to reach the target
+    /// loop-free.
+    ///
+    /// # Errors
+    /// If the scenario does not build (it does for every layout
+    /// [`generated`] returns).
+    pub fn scenario(&self) -> Result<Scenario, ExperimentError> {
+        let mut b = Scenario::builder(format!("generated-{}", self.seed))
+            .description(format!(
+                "The generated world of the speed-up study (seed {}): 3×3 maps of 50×50 cells, random rectangular obstacles, four random via-points per map, linkage via-points on the shared borders; P = 0.99^length",
+                self.seed
+            ))
+            .grid(&self.grid, (50, 50))
+            .auto_linkage(false);
+        for p in &self.points {
+            b = b.via_point(p.name.clone(), p.cell.row, p.cell.col);
+        }
+        Ok(b.reach(self.start, self.target)
+            .learning(&sculpt_learn::LearnParams::PAPER)
+            .known(&self.execution)
+            .converge("plain")
+            .expect("plain", NamedCheck::ReachesTarget)
+            .expect("plain", NamedCheck::LoopFree)
+            .expect("plain", NamedCheck::Converged)
+            .build()?)
+    }
 }

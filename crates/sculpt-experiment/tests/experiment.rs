@@ -218,3 +218,38 @@ fn routes_serialise_as_data() {
         serde_json::json!({"kind": "goal"})
     );
 }
+
+/// `scenarios/generated.ron` is the generated world of seed 1, written by
+/// `Generated::scenario` (rewrite it with `SCULPT_BLESS=1`), and loads to
+/// the same world: the same via-points in the same order, the same
+/// controllers.
+#[test]
+fn the_generated_world_is_the_bundled_scenario_file() {
+    let g = sculpt_experiment::worlds::generated(1).unwrap();
+    let s = g.scenario().unwrap();
+    let text = s.to_ron(s.timeline(), s.expect());
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/generated.ron");
+    if std::env::var_os("SCULPT_BLESS").is_some() {
+        std::fs::write(&path, &text).unwrap();
+    }
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        committed == text,
+        "scenarios/generated.ron is stale: rewrite it with SCULPT_BLESS=1 cargo test -p sculpt-experiment --test experiment"
+    );
+    let loaded = Scenario::load(&path).unwrap();
+    let cells = |w: &sculpt_topo::World| -> Vec<(String, usize, usize)> {
+        w.via_points()
+            .iter()
+            .map(|v| (v.name.clone(), v.cell.row, v.cell.col))
+            .collect()
+    };
+    assert_eq!(cells(loaded.world()), cells(&g.world));
+    assert_eq!(loaded.graph().pair_count(), g.graph.pair_count());
+    for k in 0..g.graph.pair_count() {
+        let k = sculpt_advice::PairId(k as u32);
+        assert_eq!(loaded.graph().target(k), g.graph.target(k));
+    }
+    assert_eq!(loaded.graph().states(), 57);
+}
