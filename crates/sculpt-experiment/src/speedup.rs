@@ -947,17 +947,20 @@ impl Comparison {
 
     /// The verdict on the claim under test ([`Comparison::claims_lower`]):
     /// not testable for a speed-up at the floor; yes when the signed-rank
-    /// test rejects in the claimed direction; no when it rejects in the
-    /// other or the difference is equivalent to 0; else inconclusive.
+    /// test rejects in the claimed direction and the difference is not
+    /// within the equivalence margin; no when it rejects in the other, or
+    /// the difference is equivalent to 0 (significant or not: a difference
+    /// inside the margin is negligible); else inconclusive.
     pub fn verdict(&self) -> Verdict {
         if !self.tested() {
             return Verdict::NotTestable;
         }
         let significant = self.p() < ALPHA && self.regret.wilcoxon.z != 0.0;
         let went_lower = self.regret.wilcoxon.z < 0.0;
-        if significant && went_lower == self.claims_lower {
+        let equivalent = self.equivalent();
+        if significant && went_lower == self.claims_lower && !equivalent {
             Verdict::Yes
-        } else if significant || self.equivalent() {
+        } else if significant || equivalent {
             Verdict::No
         } else {
             Verdict::Inconclusive
@@ -1107,7 +1110,7 @@ impl Study {
                     format_p(r.wilcoxon.p),
                     r.p_holm.map_or_else(String::new, |p| format!(", Holm-adjusted {}", format_p(p))),
                     if cmp.equivalent() {
-                        format!(", within the equivalence margin of {:.2} either way", r.margin)
+                        format!(", within the equivalence margin of {:.2} either way (a negligible difference)", r.margin)
                     } else {
                         String::new()
                     },
@@ -1321,6 +1324,41 @@ mod tests {
         assert!(c.regret.wilcoxon.p > 0.05);
         assert!(!c.equivalent());
         assert_eq!(c.verdict(), Verdict::Inconclusive);
+    }
+
+    #[test]
+    fn a_significant_but_negligible_difference_is_no() {
+        // 20 pairs, each 1 execution (0.5 of regret) slower with the
+        // advice against a baseline median regret of 0.5 × 40 = 20: the
+        // margin is 2, the difference 0.5 in every pair.
+        let base: Vec<u64> = vec![40; 20];
+        let other: Vec<u64> = vec![41; 20];
+        let t = compare(
+            "none",
+            "tuning",
+            false,
+            [&runs(&base), &runs(&other)],
+            H,
+            1,
+            0,
+        );
+        assert!(t.regret.wilcoxon.p < 1e-3 && t.regret.wilcoxon.z > 0.0);
+        assert_eq!(t.regret.margin, 2.0);
+        assert!(t.equivalent());
+        assert_eq!(t.verdict(), Verdict::No);
+        // With a margin that small difference exceeds (baseline regret 2.5),
+        // the same sign is a yes.
+        let t = compare(
+            "none",
+            "tuning",
+            false,
+            [&runs(&vec![5; 20]), &runs(&vec![6; 20])],
+            H,
+            1,
+            0,
+        );
+        assert!(!t.equivalent());
+        assert_eq!(t.verdict(), Verdict::Yes);
     }
 
     #[test]
