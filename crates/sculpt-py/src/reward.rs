@@ -1,0 +1,341 @@
+//! `sculpt.CompositeReward`: the composite reward `r_τ + r_v` of converged
+//! LEARN-WITH-USER-REWARDS with given advice, frozen as a table over the
+//! pairs, for any agent.
+
+use numpy::{PyArray1, PyReadonlyArray1};
+use pyo3::exceptions::{PyIndexError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sculpt_advice::{Advice, PairId, RewardModel};
+use sculpt_learn::{Counts, Exploration, ExploreParams, Target};
+
+use crate::learner::{cell, known_p, learn_error};
+use crate::names;
+use crate::scenario::Scenario;
+
+/// The frozen composite reward of a scenario with advice.
+#[pyclass(module = "sculpt._sculpt", frozen)]
+pub struct CompositeReward {
+    first: Vec<usize>,
+    task_reward: Vec<f64>,
+    user_reward: Vec<f64>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    pairs: Vec<(String, String)>,
+    names: Vec<String>,
+    loop_free: bool,
+    sweeps: usize,
+    converged: bool,
+    rewards: String,
+}
+
+#[pymethods]
+impl CompositeReward {
+    /// Converges the scenario's learner with `advice` (pairs `(from, to)`
+    /// by names, each recommended once, in order, each followed by a
+    /// convergence) and freezes `r_τ + r_v`. `rewards="paper"` is the
+    /// bounded quadruple; `"unbounded"` the baseline without bounds
+    /// (`f₁ = R · ω*`, no f₂). `P` is known (the scenario's execution
+    /// model) unless `explore` gives a number of ε-greedy episodes to learn
+    /// it from in the seeded simulator first. Releases the GIL.
+    #[new]
+    #[pyo3(signature = (scenario, advice = Vec::new(), rewards = "paper", explore = 0, epsilon = 0.2, seed = None))]
+    fn new(
+        py: Python<'_>,
+        scenario: &Scenario,
+        advice: Vec<(String, String)>,
+        rewards: &str,
+        explore: usize,
+        epsilon: f64,
+        seed: Option<u64>,
+    ) -> PyResult<CompositeReward> {
+        let s = scenario.inner.clone();
+        let model = match rewards {
+            "paper" => RewardModel::Paper,
+            "unbounded" => RewardModel::Unbounded {
+                k: s.task().final_reward,
+            },
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "rewards must be \"paper\" or \"unbounded\", got {other:?}"
+                )));
+            }
+        };
+        names::non_negative("epsilon", epsilon)?;
+        if epsilon > 1.0 {
+            return Err(PyValueError::new_err(format!(
+                "epsilon must be a probability in [0, 1], got {epsilon}"
+            )));
+        }
+        let advice: Vec<Advice> = advice
+            .iter()
+            .map(|(a, b)| {
+                let k = names::pair(&s, a, b)?;
+                Ok(Advice::Pair {
+                    state: s.graph().source(k),
+                    target: s.graph().target(k),
+                })
+            })
+            .collect::<PyResult<_>>()?;
+        let truth = known_p(&s)?;
+        let mut learner = cell(s.clone(), Some(model))?;
+        let seed = seed.unwrap_or(s.seed());
+        let (sweeps, converged) = py
+            .detach(|| {
+                learner.with_dependent_mut(
+                    |s, l| -> Result<(usize, bool), sculpt_learn::LearnError> {
+                        let p = if explore > 0 {
+                            let mut sim = sculpt_topo::Simulator::new(
+                                s.world(),
+                                s.execution().clone(),
+                                seed,
+                            )?;
+                            let params = ExploreParams {
+                                epsilon,
+                                episodes: 0,
+                                seed,
+                                ..ExploreParams::DEFAULT
+                            };
+                            let mut x = Exploration::new(
+                                s.world(),
+                                Counts::new(s.graph(), 1.0, 1.0)?,
+                                Target::States,
+                                &params,
+                            )?;
+                            x.run(l, &mut sim, explore)?;
+                            x.probabilities(s.graph())
+                        } else {
+                            truth.clone()
+                        };
+                        let mut r = l.run(&p)?;
+                        for a in &advice {
+                            l.advise(a, &p)?;
+                            r = l.run(&p)?;
+                        }
+                        Ok((l.sweeps(), r.converged))
+                    },
+                )
+            })
+            .map_err(learn_error)?;
+        let frozen = learner.with_dependent(|s, l| {
+            let n = s.graph().pair_count();
+            let per = |f: &dyn Fn(PairId) -> f64| {
+                (0..n).map(|k| f(PairId(k as u32))).collect::<Vec<f64>>()
+            };
+            let loop_free = (0..s.graph().states() as u32)
+                .map(sculpt_advice::StateId)
+                .filter(|&st| l.v(st) > 1e-9)
+                .all(|st| l.greedy_path(st).reaches_goal());
+            let first: Vec<usize> = (0..=s.graph().states())
+                .map(|st| {
+                    if st == s.graph().states() {
+                        n
+                    } else {
+                        s.graph().pairs(sculpt_advice::StateId(st as u32)).start
+                    }
+                })
+                .collect();
+            CompositeReward {
+                first,
+                task_reward: per(&|k| l.task_reward(k)),
+                user_reward: per(&|k| l.user_reward(k)),
+                lower: per(&|k| l.bounds(k).0),
+                upper: per(&|k| l.bounds(k).1),
+                pairs: crate::scenario::pairs(s),
+                names: s
+                    .world()
+                    .via_points()
+                    .iter()
+                    .map(|v| v.name.clone())
+                    .collect(),
+                loop_free,
+                sweeps,
+                converged,
+                rewards: rewards.to_string(),
+            }
+        });
+        Ok(frozen)
+    }
+
+    /// `r_τ + r_v` of the controller of `action` (a via-point name, or an
+    /// action index) at `state` (a name or an index).
+    fn reward(&self, state: &Bound<'_, PyAny>, action: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let s = self.state_of(state)?;
+        let k = self.pair_of(s, action)?;
+        Ok(self.task_reward[k] + self.user_reward[k])
+    }
+
+    /// `r_v` alone, as [`CompositeReward::reward`] is addressed.
+    fn user_reward_of(&self, state: &Bound<'_, PyAny>, action: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let s = self.state_of(state)?;
+        let k = self.pair_of(s, action)?;
+        Ok(self.user_reward[k])
+    }
+
+    /// Batched: `r_τ + r_v` for arrays of state and action indices (int64,
+    /// the same length; read without copies). An action index with no
+    /// controller at its state is a `ValueError` naming the position.
+    fn rewards<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray1<'_, i64>,
+        actions: PyReadonlyArray1<'_, i64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.batch(py, states, actions, true)
+    }
+
+    /// Batched `r_v` alone.
+    fn user_rewards<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray1<'_, i64>,
+        actions: PyReadonlyArray1<'_, i64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.batch(py, states, actions, false)
+    }
+
+    /// Every pair as `(from, to)` names: the order of the arrays.
+    #[getter]
+    fn pairs(&self) -> Vec<(String, String)> {
+        self.pairs.clone()
+    }
+
+    /// `r_v` per pair.
+    #[getter]
+    fn user_reward<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.user_reward)
+    }
+
+    /// `r_τ` per pair.
+    #[getter]
+    fn task_reward<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.task_reward)
+    }
+
+    /// The guarantee, with numbers: every pair's `r_v` against its bounds
+    /// at the converged `Q` (`lower < r_v < upper`, up to sculpt's
+    /// `BOUND_NOISE`), how many lie outside, and whether the greedy policy
+    /// of the frozen composite reward reaches the goal without repeating a
+    /// state from every via-point with `V > 0`.
+    fn guarantee<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let rows = pyo3::types::PyList::empty(py);
+        let mut outside = 0usize;
+        for (k, (a, b)) in self.pairs.iter().enumerate() {
+            let (lo, rv, hi) = (self.lower[k], self.user_reward[k], self.upper[k]);
+            let within = sculpt_advice::within_bounds(rv, (lo, hi), sculpt_advice::BOUND_NOISE);
+            if !within {
+                outside += 1;
+            }
+            if rv != 0.0 || !within {
+                let row = PyDict::new(py);
+                row.set_item("pair", (a, b))?;
+                row.set_item("user_reward", rv)?;
+                row.set_item("lower", lo)?;
+                row.set_item("upper", hi)?;
+                row.set_item("within", within)?;
+                rows.append(row)?;
+            }
+        }
+        d.set_item("rewards", &self.rewards)?;
+        d.set_item("advised_pairs", rows)?;
+        d.set_item("outside_bounds", outside)?;
+        d.set_item("within_bounds", outside == 0)?;
+        d.set_item("loop_free", self.loop_free)?;
+        d.set_item("sweeps", self.sweeps)?;
+        d.set_item("converged", self.converged)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "CompositeReward({}, {} pairs, {} with a user reward)",
+            self.rewards,
+            self.pairs.len(),
+            self.user_reward.iter().filter(|&&x| x != 0.0).count()
+        )
+    }
+}
+
+impl CompositeReward {
+    fn state_of(&self, state: &Bound<'_, PyAny>) -> PyResult<usize> {
+        if let Ok(name) = state.extract::<String>() {
+            return self.names.iter().position(|n| *n == name).ok_or_else(|| {
+                pyo3::exceptions::PyKeyError::new_err(format!("no via-point named {name:?}"))
+            });
+        }
+        let i: i64 = state.extract()?;
+        if i < 0 || i as usize >= self.names.len() {
+            return Err(PyIndexError::new_err(format!(
+                "state {i} out of range: the world has {} via-points",
+                self.names.len()
+            )));
+        }
+        Ok(i as usize)
+    }
+
+    fn pair_of(&self, s: usize, action: &Bound<'_, PyAny>) -> PyResult<usize> {
+        let range = self.first[s]..self.first[s + 1];
+        if let Ok(name) = action.extract::<String>() {
+            return range
+                .clone()
+                .find(|&k| self.pairs[k].1 == name)
+                .ok_or_else(|| {
+                    PyValueError::new_err(format!(
+                        "the controller of {name} is not applicable at {} (applicable: {})",
+                        self.names[s],
+                        range
+                            .map(|k| self.pairs[k].1.clone())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ))
+                });
+        }
+        let a: i64 = action.extract()?;
+        if a < 0 || a as usize >= range.len() {
+            return Err(PyValueError::new_err(format!(
+                "action {a} has no controller at {} ({} actions there)",
+                self.names[s],
+                range.len()
+            )));
+        }
+        Ok(range.start + a as usize)
+    }
+
+    fn batch<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray1<'_, i64>,
+        actions: PyReadonlyArray1<'_, i64>,
+        with_task: bool,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let (s, a) = (states.as_array(), actions.as_array());
+        if s.len() != a.len() {
+            return Err(PyValueError::new_err(format!(
+                "states has {} entries and actions {}: they must be the same length",
+                s.len(),
+                a.len()
+            )));
+        }
+        let mut out = Vec::with_capacity(s.len());
+        for (i, (&st, &ac)) in s.iter().zip(a.iter()).enumerate() {
+            if st < 0 || st as usize >= self.names.len() {
+                return Err(PyIndexError::new_err(format!(
+                    "states[{i}] = {st} out of range: the world has {} via-points",
+                    self.names.len()
+                )));
+            }
+            let (lo, hi) = (self.first[st as usize], self.first[st as usize + 1]);
+            if ac < 0 || ac as usize >= hi - lo {
+                return Err(PyValueError::new_err(format!(
+                    "actions[{i}] = {ac} has no controller at {} ({} actions there)",
+                    self.names[st as usize],
+                    hi - lo
+                )));
+            }
+            let k = lo + ac as usize;
+            out.push(self.user_reward[k] + if with_task { self.task_reward[k] } else { 0.0 });
+        }
+        Ok(PyArray1::from_vec(py, out))
+    }
+}
