@@ -110,6 +110,7 @@ impl Learner {
     #[pyo3(signature = (pair = None, state = None, from_ = None))]
     fn advise(
         &mut self,
+        py: Python<'_>,
         pair: Option<(String, String)>,
         state: Option<String>,
         from_: Option<String>,
@@ -145,9 +146,10 @@ impl Learner {
             }
         };
         let p = &self.p;
-        let pairs = self
-            .cell
-            .with_dependent_mut(|_, l| l.advise(&advice, p))
+        let cell = &mut self.cell;
+        // A recommended state converges a sub-task: release the GIL.
+        let pairs = py
+            .detach(|| cell.with_dependent_mut(|_, l| l.advise(&advice, p)))
             .map_err(learn_error)?;
         let g = s.graph();
         Ok(pairs

@@ -1,11 +1,11 @@
 //! `sculpt._sculpt`: the Rust half of the `sculpt` Python package.
 //!
 //! A thin face over the Rust crates, no engine logic of its own:
-//! [`scenario`] loads, parses and replays scenario files; [`learner`] is
+//! `scenario` loads, parses and replays scenario files; `learner` is
 //! LEARN-WITH-USER-REWARDS on a scenario's world with numpy views of its
-//! tables; [`env`] steps the seeded simulator for the Gymnasium
-//! environments (one, or a batch in one call); [`reward`] freezes the
-//! bounded composite reward for any agent; [`render`] draws a world as text
+//! tables; `env` steps the seeded simulator for the Gymnasium
+//! environments (one, or a batch in one call); `reward` freezes the
+//! bounded composite reward for any agent; `render` draws a world as text
 //! or as an RGB array. The Python package (`python/sculpt`) adds the
 //! Gymnasium classes, the registration and the wrappers.
 //!

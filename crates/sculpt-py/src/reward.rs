@@ -2,7 +2,7 @@
 //! LEARN-WITH-USER-REWARDS with given advice, frozen as a table over the
 //! pairs, for any agent.
 
-use numpy::{PyArray1, PyReadonlyArray1};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -17,6 +17,8 @@ use crate::scenario::Scenario;
 #[pyclass(module = "sculpt._sculpt", frozen)]
 pub struct CompositeReward {
     first: Vec<usize>,
+    /// Target via-point of each pair.
+    targets: Vec<usize>,
     task_reward: Vec<f64>,
     user_reward: Vec<f64>,
     lower: Vec<f64>,
@@ -137,6 +139,9 @@ impl CompositeReward {
                 .collect();
             CompositeReward {
                 first,
+                targets: (0..n)
+                    .map(|k| s.graph().target(PairId(k as u32)).get())
+                    .collect(),
                 task_reward: per(&|k| l.task_reward(k)),
                 user_reward: per(&|k| l.user_reward(k)),
                 lower: per(&|k| l.bounds(k).0),
@@ -182,6 +187,41 @@ impl CompositeReward {
         actions: PyReadonlyArray1<'_, i64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.batch(py, states, actions, true)
+    }
+
+    /// imitation's `RewardFn`: `(state, action, next_state, done) ->
+    /// ndarray` of index arrays. As sculpt pays rewards, a transition is
+    /// paid `r_τ + r_v` of its pair when the controller succeeded (the
+    /// next state is the controller's target) and 0 when it failed (the
+    /// robot stayed); `done` is not needed.
+    fn __call__<'py>(
+        &self,
+        py: Python<'py>,
+        state: PyReadonlyArray1<'_, i64>,
+        action: PyReadonlyArray1<'_, i64>,
+        next_state: PyReadonlyArray1<'_, i64>,
+        done: &Bound<'_, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let _ = done;
+        let next = next_state.as_array();
+        if next.len() != state.as_array().len() {
+            return Err(PyValueError::new_err(format!(
+                "next_state has {} entries and state {}: they must be the same length",
+                next.len(),
+                state.as_array().len()
+            )));
+        }
+        let paid = self.batch(py, state.clone(), action.clone(), true)?;
+        let (s, a) = (state.as_array(), action.as_array());
+        let mut out: Vec<f64> = paid.to_vec()?;
+        for i in 0..out.len() {
+            let k = self.first[s[i] as usize] + a[i] as usize;
+            let target = self.targets[k];
+            if next[i] != target as i64 {
+                out[i] = 0.0;
+            }
+        }
+        Ok(PyArray1::from_vec(py, out))
     }
 
     /// Batched `r_v` alone.

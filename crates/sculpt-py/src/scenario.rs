@@ -140,6 +140,13 @@ impl Scenario {
         pairs(&self.inner)
     }
 
+    /// The true success probability of every pair (the execution model's),
+    /// in the order of `pairs`.
+    fn probabilities<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let p = self.inner.known_probabilities().map_err(error)?;
+        Ok(numpy::PyArray1::from_slice(py, p.as_slice()))
+    }
+
     /// The task's start via-point.
     #[getter]
     fn start(&self) -> String {
