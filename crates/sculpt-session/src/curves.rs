@@ -273,6 +273,41 @@ mod tests {
         assert_eq!(views[0].to, "s4", "pairs 0, 1, 2 dropped");
     }
 
+    #[test]
+    fn the_store_holds_400_points_then_201() {
+        assert_eq!(STORED, 400);
+        let mut c = Curves::default();
+        let rows: Vec<HistoryRow> = (0..400).map(|s| row(s, 0, 1)).collect();
+        c.absorb(&rows);
+        assert_eq!(c.pairs[0].1.sweeps.len(), 400);
+        assert_eq!(c.pairs[0].1.stride, 1);
+        c.absorb(&[row(400, 0, 1)]);
+        assert_eq!(c.pairs[0].1.sweeps.len(), 201);
+        assert_eq!(c.pairs[0].1.stride, 2);
+    }
+
+    #[test]
+    fn advice_in_the_same_sweep_is_ordered_by_row() {
+        let mut c = Curves::default();
+        // Pair 0 first seen at sweep 0; at sweep 5 pair 1's row comes
+        // before pair 0's, both recommended: pair 0 is the more recent.
+        c.absorb(&[row(0, 0, 1)]);
+        c.absorb(&[row(5, 1, 1), row(5, 0, 2)]);
+        let to: Vec<String> = c.views(&graph(), &name).into_iter().map(|v| v.to).collect();
+        assert_eq!(to, ["s2", "s1"]);
+        assert_eq!(c.pairs[0].1.advised, (5, 3));
+        assert_eq!(c.pairs[1].1.advised, (5, 2));
+    }
+
+    #[test]
+    fn a_bias_that_stays_the_same_is_not_a_new_recommendation() {
+        let mut c = Curves::default();
+        c.absorb(&[row(0, 0, 1), row(5, 1, 1), row(6, 0, 1)]);
+        let to: Vec<String> = c.views(&graph(), &name).into_iter().map(|v| v.to).collect();
+        assert_eq!(to, ["s1", "s2"]);
+        assert_eq!(c.pairs[0].1.advised, (0, 1));
+    }
+
     /// `0 → 1, 2, …, n`: n pairs at state 0.
     fn graph_of(n: usize) -> Graph {
         let mut adjacency = vec![(1..=n as u32).collect::<Vec<_>>()];
