@@ -716,4 +716,128 @@ mod tests {
         assert_eq!(format_p(0.0), "p < 1e-300");
         assert_eq!(format_p(1.0), "p = 1.000");
     }
+
+    // ---- pins found by cargo mutants (docs/mutants.md) ----
+
+    #[test]
+    fn log_rank_with_events_in_both_groups_at_once() {
+        // a settles at 1 and 2, b at 1 and 3.
+        let a = [Outcome::settled(1.0), Outcome::settled(2.0)];
+        let b = [Outcome::settled(1.0), Outcome::settled(3.0)];
+        // t=1: n1 2, n 4, d 2 (one each): O−E = 1 − 2·2/4 = 0,
+        //      V = 2·(1/2)(1/2)·2/3 = 1/3.
+        // t=2: n1 1, n 2, d 1: O−E = 1 − 1/2, V = 1·(1/2)(1/2)·1/1 = 1/4.
+        // t=3: n1 0: nothing. χ² = (1/2)² / (7/12) = 3/7.
+        let (chi2, p) = log_rank(&a, &b);
+        assert!((chi2 - 3.0 / 7.0).abs() < 1e-15, "{chi2}");
+        assert!((p - 0.512_690_760_261_923_4).abs() < 1e-12, "{p}");
+        // The groups swapped: the same test.
+        let (chi2_ba, _) = log_rank(&b, &a);
+        assert!((chi2_ba - 3.0 / 7.0).abs() < 1e-15, "{chi2_ba}");
+    }
+
+    #[test]
+    fn log_rank_skips_the_variance_of_a_lone_run() {
+        // a settles at 1, b at 2. t=1: n1 1, n 2, d 1: O−E = 1/2, V = 1/4.
+        // t=2: one run at risk (n = 1): no variance term (it would be
+        // 0/0). χ² = (1/4) / (1/4) = 1, p = erfc(√½).
+        let (chi2, p) = log_rank(&[Outcome::settled(1.0)], &[Outcome::settled(2.0)]);
+        assert_eq!(chi2, 1.0);
+        assert!((p - 0.317_310_507_862_914).abs() < 1e-12, "{p}");
+    }
+
+    #[test]
+    fn erfc_at_three_takes_the_continued_fraction() {
+        // The series near 3 is good to about 3e-14 here; the continued
+        // fraction, used from 3 on, to the last digit.
+        assert!(
+            (erfc(3.0) - 2.209_049_699_858_544e-5).abs() < 1e-18,
+            "{}",
+            erfc(3.0)
+        );
+    }
+
+    #[test]
+    fn quantiles_on_an_order_statistic_next_to_infinity() {
+        // A median that is never reached is infinite: a quantile that
+        // falls exactly on the finite neighbour is that number, not
+        // 0 · ∞ = NaN.
+        let inf = f64::INFINITY;
+        assert_eq!(quantile(&[1.0, 2.0, inf], 0.5), Some(2.0));
+        assert_eq!(quantile(&[1.0, inf], 0.0), Some(1.0));
+        assert_eq!(quantile(&[1.0, inf], 1.0), Some(inf));
+        let q = Quartiles::of(&[4.0, inf, 1.0, 3.0, 2.0]).unwrap();
+        assert_eq!((q.q1, q.median, q.q3), (2.0, 3.0, 4.0));
+        assert_eq!(quantile(&[1.0, 2.0, inf], 0.75), Some(inf));
+    }
+
+    #[test]
+    fn signed_rank_is_exact_up_to_50_pairs() {
+        // 1..=n, every 4th negative, no ties.
+        let d = |n: i32| -> Vec<f64> {
+            (1..=n)
+                .map(|i| {
+                    if i % 4 == 0 {
+                        -f64::from(i)
+                    } else {
+                        f64::from(i)
+                    }
+                })
+                .collect()
+        };
+        // n = 50: W⁻ = 4 · (1 + … + 12) = 312, W⁺ = 1275 − 312 = 963; the
+        // exact two-sided p (subset counts, computed with exact integers)
+        // is 0.001330357872394…; the normal approximation would give
+        // 0.001677.
+        let r = wilcoxon_signed_rank(&d(50));
+        assert_eq!((r.n, r.w_plus, r.exact), (50, 963.0, true));
+        assert!((r.p - 0.001_330_357_872_394_216_7).abs() < 1e-15, "{}", r.p);
+        // n = 51: the normal approximation, z = (1014 − 663) / √11381.5.
+        let r = wilcoxon_signed_rank(&d(51));
+        assert_eq!((r.n, r.w_plus, r.exact), (51, 1014.0, false));
+        assert!((r.z - 3.290_086_870_618_966).abs() < 1e-12, "{}", r.z);
+        assert!((r.p - 0.001_001_564_564_926_420_2).abs() < 1e-12, "{}", r.p);
+    }
+
+    #[test]
+    fn p_values_at_the_underflow_boundary() {
+        assert_eq!(format_p(1e-300), "p < 1e-300");
+        assert_eq!(format_p(2e-300), "p = 2.0e-300");
+        assert_eq!(format_p(0.000_999), "p = 1.0e-3");
+    }
+
+    #[test]
+    fn bootstrap_interval_is_between_the_tail_quantiles_of_the_resamples() {
+        // A statistic that counts its calls: the 101 resamples give 0, 1,
+        // …, 100, so the 50 % interval is their 25 % and 75 % quantiles,
+        // 25 and 75, whatever the draws.
+        let calls = std::cell::Cell::new(0usize);
+        let count = |idx: &[usize]| {
+            assert_eq!(idx.len(), 3);
+            assert!(idx.iter().all(|&i| i < 3), "{idx:?}");
+            let c = calls.get();
+            calls.set(c + 1);
+            c as f64
+        };
+        assert_eq!(
+            bootstrap_interval(3, &count, 0.5, 101, 11),
+            Some((25.0, 75.0))
+        );
+        assert_eq!(calls.get(), 101);
+        // Level 0: the median of the resamples, at both ends.
+        calls.set(0);
+        assert_eq!(
+            bootstrap_interval(3, &count, 0.0, 101, 11),
+            Some((50.0, 50.0))
+        );
+        assert_eq!(bootstrap_interval(3, &count, 0.5, 0, 11), None);
+    }
+
+    #[test]
+    fn sign_test_sums_binomial_coefficients_beyond_the_first_two() {
+        // 8 of 10 one way: 2 · (1 + 10 + 45) / 1024.
+        assert!((sign_test(8, 2) - 112.0 / 1024.0).abs() < 1e-14);
+        // 3 of 12: 2 · (1 + 12 + 66 + 220) / 4096.
+        assert!((sign_test(3, 9) - 598.0 / 4096.0).abs() < 1e-14);
+    }
 }

@@ -269,4 +269,95 @@ mod tests {
         assert_eq!(t.executions(5), 15);
         assert_eq!(t.executions(9), 15);
     }
+
+    // ---- pins found by cargo mutants (docs/mutants.md) ----
+
+    #[test]
+    fn the_final_route_may_begin_at_the_last_execution() {
+        // y begins at execution 9, the last of episode 3.
+        let t = trace();
+        assert_eq!(t.final_route(3).unwrap().route, r(&[0, 2]));
+        assert_eq!(t.final_route(3).unwrap().from, 9);
+        assert_eq!(t.final_route(0), None);
+    }
+
+    /// Episodes of 3 executions (ends 3, 6, 9, 12); the reference y (worth
+    /// 1) after executions `first..=last`, x (worth 0.5) before and after.
+    fn spell_of_y(first: u64, last: u64) -> Trace {
+        let mut t = Trace {
+            episode_ends: vec![3, 6, 9, 12],
+            ..Trace::default()
+        };
+        let (x, y) = (r(&[0, 1]), r(&[0, 2]));
+        for at in 1..=12u64 {
+            let route = if (first..=last).contains(&at) { &y } else { &x };
+            t.observe(at, route, || if route == &y { 1.0 } else { 0.5 });
+        }
+        t
+    }
+
+    #[test]
+    fn a_spell_must_last_to_the_end_of_its_confirming_episode() {
+        let y = r(&[0, 2]);
+        let h = Horizon {
+            episodes: 4,
+            window: 0,
+        };
+        // y from 4 through 6, the end of its own episode: confirmed.
+        let t = spell_of_y(4, 6);
+        assert_eq!(t.time_to(Criterion::Route(&y), h), Outcome::settled(4.0));
+        assert_eq!(t.regret(1.0, 4), 0.5 * 9.0);
+        // Window 1: it would have to hold through 9; censored at the end
+        // of episode 4 − 1 = 3 (execution 9).
+        let h1 = Horizon { window: 1, ..h };
+        assert_eq!(t.time_to(Criterion::Route(&y), h1), Outcome::censored(9.0));
+        // y from 4 through 5 only: x is back at 6, the episode's last
+        // execution; censored at the end of episode 4 (execution 12).
+        let t = spell_of_y(4, 5);
+        assert_eq!(t.time_to(Criterion::Route(&y), h), Outcome::censored(12.0));
+    }
+
+    #[test]
+    #[should_panic(expected = "a horizon of 3 episodes with a window of 3 on a trace of 5")]
+    fn a_window_as_long_as_the_horizon_is_refused() {
+        let y = r(&[0, 2]);
+        let h = Horizon {
+            episodes: 3,
+            window: 3,
+        };
+        trace().time_to(Criterion::Route(&y), h);
+    }
+
+    #[test]
+    #[should_panic(expected = "a horizon of 6 episodes with a window of 0 on a trace of 5")]
+    fn a_horizon_past_the_trace_is_refused() {
+        let y = r(&[0, 2]);
+        let h = Horizon {
+            episodes: 6,
+            window: 0,
+        };
+        trace().time_to(Criterion::Route(&y), h);
+    }
+
+    #[test]
+    fn within_is_a_fraction_of_the_reference() {
+        // Against a reference of 2, within 50 % is |value − 2| ≤ 1: y (1)
+        // qualifies, x (0.5) does not.
+        let t = trace();
+        let h = Horizon {
+            episodes: 5,
+            window: 1,
+        };
+        let within = Criterion::Within {
+            reference: 2.0,
+            within: 0.5,
+        };
+        assert_eq!(t.time_to(within, h), Outcome::settled(9.0));
+        // Within 40 % (|value − 2| ≤ 0.8): neither.
+        let within = Criterion::Within {
+            reference: 2.0,
+            within: 0.4,
+        };
+        assert_eq!(t.time_to(within, h), Outcome::censored(12.0));
+    }
 }
