@@ -1352,7 +1352,7 @@ mod tests {
             "none",
             "tuning",
             false,
-            [&runs(&vec![5; 20]), &runs(&vec![6; 20])],
+            [&runs(&[5; 20]), &runs(&[6; 20])],
             H,
             1,
             0,
