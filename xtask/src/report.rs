@@ -204,6 +204,15 @@ fn study(md: &mut String, st: &Study) {
         );
     }
     md.push('\n');
+    comparisons(md, st);
+    sensitivity(md, st);
+    final_routes(md, st);
+    why(md, st);
+    md.push('\n');
+}
+
+/// Each condition against the baseline, pair by pair.
+fn comparisons(md: &mut String, st: &Study) {
     for cmp in &st.comparisons {
         let r = &cmp.regret;
         let _ = writeln!(
@@ -244,10 +253,6 @@ fn study(md: &mut String, st: &Study) {
             }
         );
     }
-    sensitivity(md, st);
-    final_routes(md, st);
-    why(md, st);
-    md.push('\n');
 }
 
 /// "Within x %" instead of the route: how much a threshold would decide.

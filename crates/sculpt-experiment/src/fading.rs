@@ -144,6 +144,29 @@ fn run_seed(
     Ok(trace)
 }
 
+/// The medians and shares across seeds, episode by episode.
+fn points(traces: &[(Trace, Trace)], episodes: usize) -> Vec<FadingPoint> {
+    let n = traces.len() as f64;
+    let share =
+        |f: &dyn Fn(&(Trace, Trace)) -> bool| traces.iter().filter(|t| f(t)).count() as f64 / n;
+    (0..episodes)
+        .map(|e| {
+            let col = |f: &dyn Fn(&Sample) -> f64| {
+                traces.iter().map(|t| f(&t.0[e])).collect::<Vec<f64>>()
+            };
+            FadingPoint {
+                episode: e + 1,
+                executions: median(col(&|x| x.executions)),
+                user_reward: median(col(&|x| x.user_reward)),
+                p_hat: median(col(&|x| x.p_hat)),
+                uses_pair: share(&|t| t.0[e].uses),
+                uses_pair_unadvised: share(&|t| t.1[e].uses),
+                reaches_target: share(&|t| t.0[e].reaches),
+            }
+        })
+        .collect()
+}
+
 /// Runs the study: `pair` is recommended [`RECOMMENDATIONS`] times before
 /// learning, its true success probability set to [`UNRELIABLE`]; the same
 /// seeds run without the advice for the comparison.
@@ -164,25 +187,7 @@ pub fn fading(
             ))
         })
         .collect::<Result<_, ExperimentError>>()?;
-    let n = traces.len() as f64;
-    let share =
-        |f: &dyn Fn(&(Trace, Trace)) -> bool| traces.iter().filter(|t| f(t)).count() as f64 / n;
-    let points: Vec<FadingPoint> = (0..budget.episodes)
-        .map(|e| {
-            let col = |f: &dyn Fn(&Sample) -> f64| {
-                traces.iter().map(|t| f(&t.0[e])).collect::<Vec<f64>>()
-            };
-            FadingPoint {
-                episode: e + 1,
-                executions: median(col(&|x| x.executions)),
-                user_reward: median(col(&|x| x.user_reward)),
-                p_hat: median(col(&|x| x.p_hat)),
-                uses_pair: share(&|t| t.0[e].uses),
-                uses_pair_unadvised: share(&|t| t.1[e].uses),
-                reaches_target: share(&|t| t.0[e].reaches),
-            }
-        })
-        .collect();
+    let points = points(&traces, budget.episodes);
     let last = budget.episodes - 1;
     let peak = (0..budget.episodes)
         .max_by(|&a, &b| {

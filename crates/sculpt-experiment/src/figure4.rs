@@ -490,6 +490,27 @@ fn loop_closing(
     out
 }
 
+/// The advice-1 candidates: every pair `(s, a′)` with `s` on route `a`
+/// (not a goal) and `a′` not `a`'s next via-point.
+fn first_candidates(
+    s: &Scenario,
+    a: &[StateId],
+    goal: &dyn Fn(StateId) -> bool,
+) -> Vec<(StateId, StateId)> {
+    a.iter()
+        .enumerate()
+        .filter(|&(_, &x)| !goal(x))
+        .flat_map(|(i, &x)| {
+            let next = a.get(i + 1).copied();
+            s.graph()
+                .pairs(x)
+                .map(|k| s.graph().target(PairId(k as u32)))
+                .filter(move |&t| Some(t) != next)
+                .map(move |t| (x, t))
+        })
+        .collect()
+}
+
 /// Enumerates the candidates for Figure 4's advice at final reward `r`.
 pub fn advice_choice(s: &Scenario, r: f64) -> Result<AdviceChoice, ExperimentError> {
     use rayon::prelude::*;
@@ -509,19 +530,7 @@ pub fn advice_choice(s: &Scenario, r: f64) -> Result<AdviceChoice, ExperimentErr
     let a = l.greedy_path(task.start).states;
     let a_names: Vec<String> = a.iter().map(|&x| s.state_name(x).to_string()).collect();
     let goal = |x: StateId| task.goals.contains(&x);
-    let firsts: Vec<(StateId, StateId)> = a
-        .iter()
-        .enumerate()
-        .filter(|&(_, &x)| !goal(x))
-        .flat_map(|(i, &x)| {
-            let next = a.get(i + 1).copied();
-            s.graph()
-                .pairs(x)
-                .map(|k| s.graph().target(PairId(k as u32)))
-                .filter(move |&t| Some(t) != next)
-                .map(move |t| (x, t))
-        })
-        .collect();
+    let firsts = first_candidates(s, &a, &goal);
     // Route (b) of each advice-1 candidate, if it goes through the pair.
     let bs: Vec<Option<Vec<StateId>>> = firsts
         .par_iter()

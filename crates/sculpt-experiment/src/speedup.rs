@@ -756,16 +756,13 @@ fn robustness_rows(
     Ok(rows)
 }
 
-fn condition_result(
+/// The routes the runs ended on, most frequent first (ties by route),
+/// with each new rank by first-seen index and each run's first-seen index.
+fn final_routes(
     setting: &Setting<'_>,
-    c: &Condition,
     runs: &Runs,
-    known: [KnownRun; 2],
     h: Horizon,
-) -> ConditionResult {
-    let regret = runs.regret(h.episodes);
-    let times = runs.route_times(h);
-    // Final routes, most frequent first (ties by route).
+) -> (Vec<FinalRoute>, Vec<usize>, Vec<usize>) {
     let mut finals: Vec<(Vec<StateId>, f64, usize)> = Vec::new();
     let mut index = Vec::with_capacity(runs.traces.len());
     for t in &runs.traces {
@@ -803,6 +800,19 @@ fn condition_result(
             is_reference: finals[i].0 == runs.route,
         })
         .collect();
+    (final_routes, rank, index)
+}
+
+fn condition_result(
+    setting: &Setting<'_>,
+    c: &Condition,
+    runs: &Runs,
+    known: [KnownRun; 2],
+    h: Horizon,
+) -> ConditionResult {
+    let regret = runs.regret(h.episodes);
+    let times = runs.route_times(h);
+    let (final_routes, rank, index) = final_routes(setting, runs, h);
     let sensitivity = SENSITIVITY
         .iter()
         .map(|&within| {

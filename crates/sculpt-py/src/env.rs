@@ -423,27 +423,8 @@ impl VecEnvCore {
                     .with_min_len(64)
                     .try_for_each(
                         |((((((((((sim, at), steps), ended), &a), o), r), te), tr), iv), su)| {
-                            if *ended {
-                                *at = layout.start;
-                                *steps = 0;
-                                *ended = false;
-                                (*o, *r, *te, *tr, *iv, *su) =
-                                    (i64::from(*at), 0.0, false, false, false, false);
-                                return Ok(());
-                            }
-                            let s = step_one(layout, sim, *at, a)?;
-                            *steps += 1;
-                            *at = s.at;
-                            let truncated = !s.terminated && *steps >= max_steps;
-                            *ended = s.terminated || truncated;
-                            (*o, *r, *te, *tr, *iv, *su) = (
-                                i64::from(s.at),
-                                s.reward,
-                                s.terminated,
-                                truncated,
-                                s.invalid,
-                                s.success,
-                            );
+                            let one = advance(layout, sim, (at, steps, ended), a, max_steps)?;
+                            (*o, *r, *te, *tr, *iv, *su) = one;
                             Ok(())
                         },
                     )
@@ -469,6 +450,37 @@ impl VecEnvCore {
     fn states(&self) -> usize {
         self.layout.goal.len()
     }
+}
+
+/// One environment of a batch: the step after an episode ended resets it
+/// (`NEXT_STEP`), any other step acts. Returns `(obs, reward, terminated,
+/// truncated, invalid, success)`.
+fn advance(
+    layout: &Layout,
+    sim: &mut Simulator<'_>,
+    (at, steps, ended): (&mut u32, &mut u32, &mut bool),
+    action: i64,
+    max_steps: u32,
+) -> Result<(i64, f64, bool, bool, bool, bool), String> {
+    if *ended {
+        *at = layout.start;
+        *steps = 0;
+        *ended = false;
+        return Ok((i64::from(*at), 0.0, false, false, false, false));
+    }
+    let s = step_one(layout, sim, *at, action)?;
+    *steps += 1;
+    *at = s.at;
+    let truncated = !s.terminated && *steps >= max_steps;
+    *ended = s.terminated || truncated;
+    Ok((
+        i64::from(s.at),
+        s.reward,
+        s.terminated,
+        truncated,
+        s.invalid,
+        s.success,
+    ))
 }
 
 fn check_len(name: &str, got: usize, want: usize) -> PyResult<()> {

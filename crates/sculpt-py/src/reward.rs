@@ -52,33 +52,14 @@ impl CompositeReward {
         seed: Option<u64>,
     ) -> PyResult<CompositeReward> {
         let s = scenario.inner.clone();
-        let model = match rewards {
-            "paper" => RewardModel::Paper,
-            "unbounded" => RewardModel::Unbounded {
-                k: s.task().final_reward,
-            },
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "rewards must be \"paper\" or \"unbounded\", got {other:?}"
-                )));
-            }
-        };
+        let model = model_of(rewards, &s)?;
         names::non_negative("epsilon", epsilon)?;
         if epsilon > 1.0 {
             return Err(PyValueError::new_err(format!(
                 "epsilon must be a probability in [0, 1], got {epsilon}"
             )));
         }
-        let advice: Vec<Advice> = advice
-            .iter()
-            .map(|(a, b)| {
-                let k = names::pair(&s, a, b)?;
-                Ok(Advice::Pair {
-                    state: s.graph().source(k),
-                    target: s.graph().target(k),
-                })
-            })
-            .collect::<PyResult<_>>()?;
+        let advice = advice_of(&s, &advice)?;
         let truth = known_p(&s)?;
         let mut learner = cell(s.clone(), Some(model))?;
         let seed = seed.unwrap_or(s.seed());
@@ -119,46 +100,7 @@ impl CompositeReward {
                 )
             })
             .map_err(learn_error)?;
-        let frozen = learner.with_dependent(|s, l| {
-            let n = s.graph().pair_count();
-            let per = |f: &dyn Fn(PairId) -> f64| {
-                (0..n).map(|k| f(PairId(k as u32))).collect::<Vec<f64>>()
-            };
-            let loop_free = (0..s.graph().states() as u32)
-                .map(sculpt_advice::StateId)
-                .filter(|&st| l.v(st) > 1e-9)
-                .all(|st| l.greedy_path(st).reaches_goal());
-            let first: Vec<usize> = (0..=s.graph().states())
-                .map(|st| {
-                    if st == s.graph().states() {
-                        n
-                    } else {
-                        s.graph().pairs(sculpt_advice::StateId(st as u32)).start
-                    }
-                })
-                .collect();
-            CompositeReward {
-                first,
-                targets: (0..n)
-                    .map(|k| s.graph().target(PairId(k as u32)).get())
-                    .collect(),
-                task_reward: per(&|k| l.task_reward(k)),
-                user_reward: per(&|k| l.user_reward(k)),
-                lower: per(&|k| l.bounds(k).0),
-                upper: per(&|k| l.bounds(k).1),
-                pairs: crate::scenario::pairs(s),
-                names: s
-                    .world()
-                    .via_points()
-                    .iter()
-                    .map(|v| v.name.clone())
-                    .collect(),
-                loop_free,
-                sweeps,
-                converged,
-                rewards: rewards.to_string(),
-            }
-        });
+        let frozen = learner.with_dependent(|s, l| freeze(s, l, sweeps, converged, rewards));
         Ok(frozen)
     }
 
@@ -294,6 +236,79 @@ impl CompositeReward {
             self.pairs.len(),
             self.user_reward.iter().filter(|&&x| x != 0.0).count()
         )
+    }
+}
+
+/// The reward model named `rewards`.
+fn model_of(rewards: &str, s: &sculpt_scenario::Scenario) -> PyResult<RewardModel> {
+    match rewards {
+        "paper" => Ok(RewardModel::Paper),
+        "unbounded" => Ok(RewardModel::Unbounded {
+            k: s.task().final_reward,
+        }),
+        other => Err(PyValueError::new_err(format!(
+            "rewards must be \"paper\" or \"unbounded\", got {other:?}"
+        ))),
+    }
+}
+
+/// Pairs by names as advice.
+fn advice_of(s: &sculpt_scenario::Scenario, advice: &[(String, String)]) -> PyResult<Vec<Advice>> {
+    advice
+        .iter()
+        .map(|(a, b)| {
+            let k = names::pair(s, a, b)?;
+            Ok(Advice::Pair {
+                state: s.graph().source(k),
+                target: s.graph().target(k),
+            })
+        })
+        .collect()
+}
+
+/// The converged learner's tables, frozen.
+fn freeze(
+    s: &sculpt_scenario::Scenario,
+    l: &sculpt_learn::TaskLearner<'_>,
+    sweeps: usize,
+    converged: bool,
+    rewards: &str,
+) -> CompositeReward {
+    let n = s.graph().pair_count();
+    let per = |f: &dyn Fn(PairId) -> f64| (0..n).map(|k| f(PairId(k as u32))).collect::<Vec<f64>>();
+    let loop_free = (0..s.graph().states() as u32)
+        .map(sculpt_advice::StateId)
+        .filter(|&st| l.v(st) > 1e-9)
+        .all(|st| l.greedy_path(st).reaches_goal());
+    let first: Vec<usize> = (0..=s.graph().states())
+        .map(|st| {
+            if st == s.graph().states() {
+                n
+            } else {
+                s.graph().pairs(sculpt_advice::StateId(st as u32)).start
+            }
+        })
+        .collect();
+    CompositeReward {
+        first,
+        targets: (0..n)
+            .map(|k| s.graph().target(PairId(k as u32)).get())
+            .collect(),
+        task_reward: per(&|k| l.task_reward(k)),
+        user_reward: per(&|k| l.user_reward(k)),
+        lower: per(&|k| l.bounds(k).0),
+        upper: per(&|k| l.bounds(k).1),
+        pairs: crate::scenario::pairs(s),
+        names: s
+            .world()
+            .via_points()
+            .iter()
+            .map(|v| v.name.clone())
+            .collect(),
+        loop_free,
+        sweeps,
+        converged,
+        rewards: rewards.to_string(),
     }
 }
 
