@@ -655,13 +655,6 @@ pub fn study(
             total,
         )
     };
-    let prior = Counts::new(setting.graph, 1.0, 1.0)?.probabilities(setting.graph);
-    let (baseline_route, _) = setting.reference(&conditions[0])?;
-    let floor_executions = setting.floor(Update::Synchronous, &prior, &baseline_route)?;
-    let floor_sweeps = [
-        setting.floor(Update::Synchronous, &setting.p, &baseline_route)?,
-        setting.floor(Update::InPlace, &setting.p, &baseline_route)?,
-    ];
     let horizon = Horizon {
         episodes: budget.episodes,
         window: WINDOW,
@@ -678,6 +671,14 @@ pub fn study(
         results.push(condition_result(setting, c, &runs, known, horizon));
         all_runs.push(runs);
     }
+    // The floors of the baseline's reference route (the first condition's).
+    let prior = Counts::new(setting.graph, 1.0, 1.0)?.probabilities(setting.graph);
+    let baseline_route = &all_runs[0].route;
+    let floor_executions = setting.floor(Update::Synchronous, &prior, baseline_route)?;
+    let floor_sweeps = [
+        setting.floor(Update::Synchronous, &setting.p, baseline_route)?,
+        setting.floor(Update::InPlace, &setting.p, baseline_route)?,
+    ];
     let comparisons = (1..conditions.len())
         .map(|i| {
             compare(

@@ -131,10 +131,6 @@ fn step_one(
     })
 }
 
-fn seed_of(seed: Option<u64>, fallback: u64) -> u64 {
-    seed.unwrap_or(fallback)
-}
-
 fn new_sims(s: &Arc<RustScenario>, seeds: &[u64]) -> PyResult<SimCell> {
     SimCell::try_new(s.clone(), |s| {
         seeds
@@ -162,7 +158,7 @@ impl EnvCore {
         let layout = Arc::new(Layout::of(&s));
         let start = layout.start;
         Ok(EnvCore {
-            sims: new_sims(&s, &[seed_of(seed, s.seed())])?,
+            sims: new_sims(&s, &[seed.unwrap_or(s.seed())])?,
             layout,
             at: start,
         })
@@ -201,12 +197,7 @@ impl EnvCore {
     /// Puts the robot at via-point `state` (for agents that plan from
     /// chosen states).
     fn set_state(&mut self, state: u32) -> PyResult<()> {
-        if state as usize >= self.layout.goal.len() {
-            return Err(PyIndexError::new_err(format!(
-                "state {state} out of range: the world has {} via-points",
-                self.layout.goal.len()
-            )));
-        }
+        check_state(&self.layout, state)?;
         self.at = state;
         Ok(())
     }
@@ -320,7 +311,7 @@ impl VecEnvCore {
         }
         let s = scenario.inner.clone();
         let layout = Arc::new(Layout::of(&s));
-        let base = seed_of(seed, s.seed());
+        let base = seed.unwrap_or(s.seed());
         let seeds: Vec<u64> = (0..num_envs as u64).map(|i| base.wrapping_add(i)).collect();
         Ok(VecEnvCore {
             sims: new_sims(&s, &seeds)?,

@@ -13,14 +13,15 @@ use sculpt_scenario::{RouteEnd, Scenario as RustScenario};
 use crate::names;
 use crate::scenario::Scenario;
 
-pub(crate) type Task<'a> = TaskLearner<'a>;
+/// The learner a [`Cell`] owns, by its graph's lifetime.
+pub(crate) type Borrowing<'a> = TaskLearner<'a>;
 
 self_cell::self_cell!(
     /// A scenario and a learner of its graph.
     pub(crate) struct Cell {
         owner: Arc<RustScenario>,
         #[not_covariant]
-        dependent: Task,
+        dependent: Borrowing,
     }
 );
 
