@@ -54,7 +54,10 @@ impl Field {
     /// Follows the field from `start` to the goal set: each step moves to the
     /// 8-neighbour with the steepest ascent of ψ (rise divided by the step's
     /// length, 1 or √2), never cutting a corner past an obstacle, and only
-    /// ever to a strictly higher value, so the path cannot repeat a cell.
+    /// ever to a strictly higher value or onto a goal cell (ψ = 1) at least
+    /// as high, so the path cannot repeat a cell. The goal rule matters
+    /// where ψ rounds to exactly 1 beside the goal set, for instance at a free
+    /// cell whose four orthogonal neighbours are all goals.
     ///
     /// Reachability is decided exactly from the connected components of the
     /// map before any value is read.
@@ -64,7 +67,8 @@ impl Field {
     /// [`HarmonicError::Unreachable`] (another component);
     /// [`HarmonicError::Underflow`] when ψ is exactly 0 at a connected start
     /// (the field underflowed f64) and [`HarmonicError::Stalled`] when no
-    /// neighbour is strictly higher (a numerically flat field). The
+    /// neighbour is strictly higher and none is a goal (a numerically flat
+    /// field). The
     /// controller never wanders: it stops and says why.
     pub fn descend(&self, start: Cell) -> Result<GridPath, HarmonicError> {
         check_start(&self.grid, self.components(), self.goals.cells(), start)?;
@@ -90,7 +94,7 @@ impl Field {
             return Err(HarmonicError::Underflow { cell });
         }
         let psi = &self.psi;
-        steepest_step(&self.grid, cell, &|i| psi[i]).map(|(n, _)| Some(n))
+        steepest_step(&self.grid, self.goals.cells(), cell, &|i| psi[i]).map(|(n, _)| Some(n))
     }
 
     /// A smoothed path from `start` that follows the normalised gradient of
@@ -251,7 +255,7 @@ pub(crate) fn climb(
     let mut length = 0.0;
     let mut here = start;
     while !is_goal(here) {
-        let (next, step) = steepest_step(grid, here, &value)?;
+        let (next, step) = steepest_step(grid, goals, here, &value)?;
         cells.push(next);
         length += step;
         here = next;
@@ -261,32 +265,41 @@ pub(crate) fn climb(
 
 /// One step of steepest ascent of `value` from `here`: the legal move
 /// ([`Grid::moves`]) to a strictly higher value with the largest rise per
-/// unit length, ties to the earlier move. Returns the cell and the step's
-/// length, or [`HarmonicError::Stalled`].
+/// unit length, ties to the earlier move. Failing that, the first legal move
+/// onto a goal (sorted `goals`) whose value is not lower: goals hold the
+/// field's maximum, so beside them ψ may round to exactly their value and
+/// the strict rule alone would stall one step short. Returns the cell and the
+/// step's length, or [`HarmonicError::Stalled`].
 fn steepest_step(
     grid: &Grid,
+    goals: &[Cell],
     here: Cell,
     value: &impl Fn(usize) -> f64,
 ) -> Result<(Cell, f64), HarmonicError> {
     let cols = grid.cols();
     let v = value(here.row * cols + here.col);
     let mut best: Option<(f64, Cell, f64)> = None; // (slope, cell, step)
+    let mut level_goal: Option<(Cell, f64)> = None;
     for (n, diagonal) in grid.moves(here) {
         let vn = value(n.row * cols + n.col);
-        if vn <= v {
-            continue;
-        }
         let step = if diagonal {
             std::f64::consts::SQRT_2
         } else {
             1.0
         };
+        if vn <= v {
+            if vn == v && level_goal.is_none() && goals.binary_search(&n).is_ok() {
+                level_goal = Some((n, step));
+            }
+            continue;
+        }
         let slope = (vn - v) / step;
         if best.is_none_or(|(s, ..)| slope > s) {
             best = Some((slope, n, step));
         }
     }
     best.map(|(_, n, step)| (n, step))
+        .or(level_goal)
         .ok_or(HarmonicError::Stalled { cell: here, psi: v })
 }
 
@@ -340,7 +353,7 @@ mod tests {
     const FREE_3X4: [&str; 3] = ["....", "....", "...."];
 
     fn step_from(values: &[f64], here: Cell) -> Result<(Cell, f64), HarmonicError> {
-        steepest_step(&grid(&FREE_3X4), here, &|i| values[i])
+        steepest_step(&grid(&FREE_3X4), &[], here, &|i| values[i])
     }
 
     #[test]
@@ -383,6 +396,67 @@ mod tests {
             step_from(&v, Cell::new(1, 1)).unwrap(),
             (Cell::new(0, 1), 1.0)
         );
+    }
+
+    #[test]
+    fn steepest_step_moves_onto_a_level_goal_only_when_nothing_is_higher() {
+        let level = |v: &[f64], goals: &[Cell], here: Cell| {
+            steepest_step(&grid(&FREE_3X4), goals, here, &|i| v[i])
+        };
+        // (1, 1) at 1.0 beside goals (1, 0) and (1, 2) also at 1.0, and a
+        // non-goal (0, 1) at 1.0: the first goal in move order, left (1, 0).
+        #[rustfmt::skip]
+        let v = [
+            0.5, 1.0, 0.5, 0.0,
+            1.0, 1.0, 1.0, 0.0,
+            0.5, 0.5, 0.5, 0.0,
+        ];
+        let goals = [Cell::new(1, 0), Cell::new(1, 2)];
+        assert_eq!(
+            level(&v, &goals, Cell::new(1, 1)).unwrap(),
+            (Cell::new(1, 0), 1.0)
+        );
+        // A level non-goal neighbour alone is no way out: it stalls.
+        assert!(matches!(
+            level(&v, &[], Cell::new(1, 1)),
+            Err(HarmonicError::Stalled { .. })
+        ));
+        // A goal below the cell (the diagonal (0, 2) at 0.5) is no way out.
+        assert!(matches!(
+            level(&v, &[Cell::new(0, 2)], Cell::new(1, 1)),
+            Err(HarmonicError::Stalled { cell, psi }) if cell == Cell::new(1, 1) && psi == 1.0
+        ));
+        // A level diagonal goal is taken, with a step of √2.
+        #[rustfmt::skip]
+        let v = [
+            0.5, 0.5, 1.0, 0.0,
+            0.5, 1.0, 0.5, 0.0,
+            0.5, 0.5, 0.5, 0.0,
+        ];
+        assert_eq!(
+            level(&v, &[Cell::new(0, 2)], Cell::new(1, 1)).unwrap(),
+            (Cell::new(0, 2), SQRT_2)
+        );
+        // A strictly higher neighbour wins over an earlier level goal, and a
+        // lower goal is never taken.
+        #[rustfmt::skip]
+        let v = [
+            0.5, 0.5, 0.0, 0.0,
+            0.4, 0.5, 0.6, 0.0,
+            0.0, 0.0, 0.0, 0.0,
+        ];
+        let goals = [Cell::new(0, 1), Cell::new(1, 0)];
+        assert_eq!(
+            level(&v, &goals, Cell::new(1, 1)).unwrap(),
+            (Cell::new(1, 2), 1.0)
+        );
+        #[rustfmt::skip]
+        let v = [
+            0.0, 0.4, 0.0, 0.0,
+            0.0, 0.5, 0.0, 0.0,
+            0.0, 0.0, 0.0, 0.0,
+        ];
+        assert!(level(&v, &[Cell::new(0, 1)], Cell::new(1, 1)).is_err());
     }
 
     #[test]

@@ -43,7 +43,8 @@ fn check_field(field: &Field) {
 }
 
 /// The descent reaches a goal from every connected free cell, strictly
-/// climbing, without repeating a cell and without cutting corners.
+/// climbing (or, at the last step, onto a goal level with the cell), without
+/// repeating a cell and without cutting corners.
 fn check_descent_everywhere(field: &Field) {
     let g = field.grid();
     for start in g.free_cells() {
@@ -61,7 +62,12 @@ fn check_descent_everywhere(field: &Field) {
         assert!(field.goals().cells().contains(path.cells.last().unwrap()));
         for w in path.cells.windows(2) {
             let (a, b) = (w[0], w[1]);
-            assert!(field.psi(b) > field.psi(a), "not climbing at {a} -> {b}");
+            let onto_level_goal =
+                field.goals().cells().contains(&b) && field.psi(b) == field.psi(a);
+            assert!(
+                field.psi(b) > field.psi(a) || onto_level_goal,
+                "not climbing at {a} -> {b}"
+            );
             let (dr, dc) = (a.row.abs_diff(b.row), a.col.abs_diff(b.col));
             assert!(dr <= 1 && dc <= 1 && dr + dc >= 1);
             assert!(g.is_free(b));
@@ -283,6 +289,30 @@ fn goal_set_field_is_one_on_every_goal() {
     let g = Grid::new(20, 20);
     let f = DirectSolver::new(&g).unwrap().field(&door).unwrap();
     check_field(&f);
+}
+
+/// A free cell whose four orthogonal neighbours are all goals has ψ = 1
+/// exactly, level with them: the controller steps onto a goal instead of
+/// stalling (proptest's counterexample, 4×5 free map, from CI).
+#[test]
+fn a_cell_enclosed_by_goals_steps_onto_one() {
+    let g = Grid::new(4, 5);
+    let goals = [
+        Cell::new(3, 3),
+        Cell::new(1, 3),
+        Cell::new(2, 4),
+        Cell::new(2, 2),
+    ];
+    let f = DirectSolver::new(&g).unwrap().field_of_set(&goals).unwrap();
+    let inside = Cell::new(2, 3);
+    assert_eq!(f.psi(inside), 1.0);
+    // Up, (1, 3), is the first move.
+    assert_eq!(f.ascent_step(inside).unwrap(), Some(Cell::new(1, 3)));
+    let p = f.descend(inside).unwrap();
+    assert_eq!(p.cells, [inside, Cell::new(1, 3)]);
+    assert_eq!(p.length, 1.0);
+    check_field(&f);
+    check_descent_everywhere(&f);
 }
 
 #[test]

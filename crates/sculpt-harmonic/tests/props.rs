@@ -21,7 +21,8 @@ fn neighbours(f: &Field, g: &Grid, c: Cell) -> [f64; 4] {
 /// No interior extremum: every free non-goal cell lies between the smallest
 /// and largest of its neighbours (to a relative 1e-14, plus `slack` in
 /// absolute terms), and, for an exact solve (`slack == 0`), where ψ > 0 it
-/// has a strictly higher neighbour (so the descent can always climb).
+/// has a strictly higher neighbour or, level at ψ = 1, a goal among its
+/// moves (so the descent can always climb).
 ///
 /// Relaxation controls the residual, not tiny values, so SOR is checked with
 /// an absolute slack of its tolerance scale.
@@ -55,8 +56,9 @@ fn check_maximum_principle(f: &Field, slack: f64) -> Result<(), TestCaseError> {
             continue;
         }
         if psi > 0.0 {
+            let level_goal = psi == 1.0 && g.moves(c).any(|(n, _)| f.goals().cells().contains(&n));
             prop_assert!(
-                hi > psi,
+                hi > psi || level_goal,
                 "no strictly higher neighbour at {}: psi {:e}, max {:e}",
                 c,
                 psi,
@@ -90,6 +92,11 @@ proptest! {
         let f = DirectSolver::new(&g).unwrap().field_of_set(&goals).unwrap();
         check_maximum_principle(&f, 0.0)?;
         prop_assert!(f.residual().relative <= 1e-12);
+        // The controller reaches the goal set from every connected cell.
+        for start in g.free_cells().filter(|&c| f.is_reachable_from(c)) {
+            let p = f.descend(start).map_err(|e| TestCaseError::fail(format!("from {start}: {e}")))?;
+            prop_assert!(f.goals().cells().contains(p.cells.last().unwrap()));
+        }
     }
 
     #[test]
