@@ -56,8 +56,11 @@ impl Field {
     /// length, 1 or √2), never cutting a corner past an obstacle, and only
     /// ever to a strictly higher value or onto a goal cell (ψ = 1) at least
     /// as high, so the path cannot repeat a cell. The goal rule matters
-    /// where ψ rounds to exactly 1 beside the goal set, for instance at a free
-    /// cell whose four orthogonal neighbours are all goals.
+    /// where ψ is exactly 1 beside the goal set, for instance at a free cell
+    /// whose four orthogonal neighbours are all goals. On a plateau at the
+    /// goals' level with no goal beside it (a pocket of free cells enclosed
+    /// by goals, where the clamped ψ is 1) it takes the fewest level moves
+    /// to a goal.
     ///
     /// Reachability is decided exactly from the connected components of the
     /// map before any value is read.
@@ -67,8 +70,8 @@ impl Field {
     /// [`HarmonicError::Unreachable`] (another component);
     /// [`HarmonicError::Underflow`] when ψ is exactly 0 at a connected start
     /// (the field underflowed f64) and [`HarmonicError::Stalled`] when no
-    /// neighbour is strictly higher and none is a goal (a numerically flat
-    /// field). The
+    /// neighbour is strictly higher, none is a level goal and no plateau
+    /// leads to one (a numerically flat field). The
     /// controller never wanders: it stops and says why.
     pub fn descend(&self, start: Cell) -> Result<GridPath, HarmonicError> {
         check_start(&self.grid, self.components(), self.goals.cells(), start)?;
@@ -94,7 +97,13 @@ impl Field {
             return Err(HarmonicError::Underflow { cell });
         }
         let psi = &self.psi;
-        steepest_step(&self.grid, self.goals.cells(), cell, &|i| psi[i]).map(|(n, _)| Some(n))
+        let value = |i: usize| psi[i];
+        match steepest_step(&self.grid, self.goals.cells(), cell, &value) {
+            Ok((n, _)) => Ok(Some(n)),
+            Err(stalled) => plateau_path(&self.grid, self.goals.cells(), cell, &value)
+                .map(|p| Some(p[1]))
+                .ok_or(stalled),
+        }
     }
 
     /// A smoothed path from `start` that follows the normalised gradient of
@@ -255,12 +264,70 @@ pub(crate) fn climb(
     let mut length = 0.0;
     let mut here = start;
     while !is_goal(here) {
-        let (next, step) = steepest_step(grid, goals, here, &value)?;
-        cells.push(next);
-        length += step;
-        here = next;
+        match steepest_step(grid, goals, here, &value) {
+            Ok((next, step)) => {
+                cells.push(next);
+                length += step;
+                here = next;
+            }
+            Err(stalled) => {
+                let rest = plateau_path(grid, goals, here, &value).ok_or(stalled)?;
+                for w in rest.windows(2) {
+                    length += step_length(w[0], w[1]);
+                }
+                cells.extend_from_slice(&rest[1..]);
+                break;
+            }
+        }
     }
     Ok(GridPath { cells, length })
+}
+
+fn step_length(a: Cell, b: Cell) -> f64 {
+    if a.row != b.row && a.col != b.col {
+        std::f64::consts::SQRT_2
+    } else {
+        1.0
+    }
+}
+
+/// On a plateau at the goals' level — cells whose value equals `here`'s and
+/// a goal's, as in a pocket of free cells enclosed by goals, where ψ is 1
+/// once clamped — the fewest legal moves through level cells to a goal
+/// (`here` first, the goal last; ties to the earlier move), breadth first.
+/// `None` when no goal is level with `here` within its plateau: a
+/// numerically flat field elsewhere stalls.
+fn plateau_path(
+    grid: &Grid,
+    goals: &[Cell],
+    here: Cell,
+    value: &impl Fn(usize) -> f64,
+) -> Option<Vec<Cell>> {
+    let cols = grid.cols();
+    let v = value(here.row * cols + here.col);
+    let mut parent: std::collections::HashMap<Cell, Cell> = std::collections::HashMap::new();
+    let mut queue = std::collections::VecDeque::from([here]);
+    parent.insert(here, here);
+    while let Some(c) = queue.pop_front() {
+        for (n, _) in grid.moves(c) {
+            if parent.contains_key(&n) || value(n.row * cols + n.col) != v {
+                continue;
+            }
+            parent.insert(n, c);
+            if goals.binary_search(&n).is_ok() {
+                let mut path = vec![n];
+                let mut at = n;
+                while at != here {
+                    at = parent[&at];
+                    path.push(at);
+                }
+                path.reverse();
+                return Some(path);
+            }
+            queue.push_back(n);
+        }
+    }
+    None
 }
 
 /// One step of steepest ascent of `value` from `here`: the legal move

@@ -495,7 +495,9 @@ impl DirectSolver {
         }
     }
 
-    /// The field whose goal is the whole set `goals` (ψ = 1 on every goal).
+    /// The field whose goal is the whole set `goals` (ψ = 1 on every goal),
+    /// clamped to at most 1 elsewhere (rounding of the weighted sum can
+    /// otherwise leave it an ulp above 1 beside the goals).
     pub fn field_of_set(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
         let set = GoalSet::new(&self.grid, goals)?;
         let cells = set.cells().to_vec();
@@ -530,6 +532,12 @@ impl DirectSolver {
                     *v += wj * gv;
                 }
             }
+        }
+        // The exact ψ lies in [0, 1]; the sum of weighted columns can round
+        // an ulp above 1 beside the goals, which would make a non-goal cell
+        // higher than every goal: clamp it back.
+        for v in &mut psi {
+            *v = v.min(1.0);
         }
         for &i in &idx {
             psi[i] = 1.0;

@@ -43,7 +43,7 @@ fn check_field(field: &Field) {
 }
 
 /// The descent reaches a goal from every connected free cell, strictly
-/// climbing (or, at the last step, onto a goal level with the cell), without
+/// climbing (or level at ψ = 1: onto a goal, or across the goals' plateau), without
 /// repeating a cell and without cutting corners.
 fn check_descent_everywhere(field: &Field) {
     let g = field.grid();
@@ -62,10 +62,11 @@ fn check_descent_everywhere(field: &Field) {
         assert!(field.goals().cells().contains(path.cells.last().unwrap()));
         for w in path.cells.windows(2) {
             let (a, b) = (w[0], w[1]);
-            let onto_level_goal =
-                field.goals().cells().contains(&b) && field.psi(b) == field.psi(a);
+            // Level only at the goals' value: onto a goal, or across their
+            // plateau.
+            let level = field.psi(b) == field.psi(a) && field.psi(a) == 1.0;
             assert!(
-                field.psi(b) > field.psi(a) || onto_level_goal,
+                field.psi(b) > field.psi(a) || level,
                 "not climbing at {a} -> {b}"
             );
             let (dr, dc) = (a.row.abs_diff(b.row), a.col.abs_diff(b.col));
@@ -311,6 +312,50 @@ fn a_cell_enclosed_by_goals_steps_onto_one() {
     let p = f.descend(inside).unwrap();
     assert_eq!(p.cells, [inside, Cell::new(1, 3)]);
     assert_eq!(p.length, 1.0);
+    check_field(&f);
+    check_descent_everywhere(&f);
+}
+
+/// A 3×3 pocket of free cells enclosed by a ring of goals: ψ is 1 up to
+/// rounding on the whole pocket, and 1 exactly at its centre once clamped
+/// (a plateau with no goal beside it); the controller leaves it from every
+/// cell, from the centre by the fewest level moves.
+#[test]
+fn a_pocket_enclosed_by_goals_is_climbed_out_of() {
+    let g = Grid::new(9, 9);
+    let mut goals = Vec::new();
+    for r in 2..=6 {
+        for c in 2..=6 {
+            if r == 2 || r == 6 || c == 2 || c == 6 {
+                goals.push(Cell::new(r, c));
+            }
+        }
+    }
+    let f = DirectSolver::new(&g).unwrap().field_of_set(&goals).unwrap();
+    let centre = Cell::new(4, 4);
+    assert_eq!(f.psi(centre), 1.0);
+    let p = f.descend(centre).unwrap();
+    assert_eq!(p.cells.len(), 3, "{:?}", p.cells);
+    assert!(goals.contains(p.cells.last().unwrap()));
+    check_descent_everywhere(&f);
+}
+
+/// Rounding can leave the weighted sum of a goal set's columns an ulp above
+/// 1 beside the goals (proptest's counterexample, 4×9 map): ψ is clamped
+/// to 1, so every non-goal cell is at most as high as the goals.
+#[test]
+fn a_goal_set_field_never_exceeds_one() {
+    let g = grid(&[".#..#....", ".....#...", "..#.#...#", "#.#..#.##"]);
+    let goals = [
+        Cell::new(3, 6),
+        Cell::new(2, 7),
+        Cell::new(2, 5),
+        Cell::new(1, 6),
+    ];
+    let f = DirectSolver::new(&g).unwrap().field_of_set(&goals).unwrap();
+    // (2, 6) is enclosed by the four goals: 1.0000000000000002 unclamped.
+    assert_eq!(f.psi(Cell::new(2, 6)), 1.0);
+    assert_eq!(f.descend(Cell::new(2, 6)).unwrap().cells.len(), 2);
     check_field(&f);
     check_descent_everywhere(&f);
 }

@@ -21,8 +21,9 @@ fn neighbours(f: &Field, g: &Grid, c: Cell) -> [f64; 4] {
 /// No interior extremum: every free non-goal cell lies between the smallest
 /// and largest of its neighbours (to a relative 1e-14, plus `slack` in
 /// absolute terms), and, for an exact solve (`slack == 0`), where ψ > 0 it
-/// has a strictly higher neighbour or, level at ψ = 1, a goal among its
-/// moves (so the descent can always climb).
+/// has a strictly higher neighbour unless it is at the goals' level 1 (so
+/// the descent can always climb; at level 1 it moves onto a level goal or
+/// across the plateau, which the descent checks test).
 ///
 /// Relaxation controls the residual, not tiny values, so SOR is checked with
 /// an absolute slack of its tolerance scale.
@@ -56,9 +57,10 @@ fn check_maximum_principle(f: &Field, slack: f64) -> Result<(), TestCaseError> {
             continue;
         }
         if psi > 0.0 {
-            let level_goal = psi == 1.0 && g.moves(c).any(|(n, _)| f.goals().cells().contains(&n));
+            // At the goals' level (ψ = 1 exactly, beside the goals or on a
+            // plateau enclosed by them) the descent check below decides.
             prop_assert!(
-                hi > psi || level_goal,
+                hi > psi || psi == 1.0,
                 "no strictly higher neighbour at {}: psi {:e}, max {:e}",
                 c,
                 psi,
