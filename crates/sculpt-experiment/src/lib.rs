@@ -68,9 +68,9 @@ pub use crate::route::Route;
 pub use crate::smoothing::{ALPHAS, SWEEP_BUDGET, Smoothing, SmoothingRow, found_case, smoothing};
 pub use crate::speedup::{
     ALONG_A, ALPHA, Budget, Comparison, Condition, ConditionResult, EQUIVALENCE_MARGIN, FinalRoute,
-    KnownRun, NO_ADVICE, PairedRegret, PairedTime, RESAMPLES, Robustness, RobustnessRow,
-    SENSITIVITY, Schedule, SeedOutcome, SensitivityCell, Setting, Study, TUNING, WINDOW, along,
-    study,
+    KnownRun, NO_ADVICE, PairedRegret, PairedTime, RESAMPLES, Reference, Robustness, RobustnessRow,
+    SENSITIVITY, Schedule, SeedMeasure, SeedOutcome, SensitivityCell, Setting, Study, TUNING,
+    WINDOW, along, compare_paired, study,
 };
 pub use crate::trace::{Criterion, Horizon, RouteSpan, Trace};
 pub use sculpt_scenario::RouteEnd;
@@ -235,6 +235,19 @@ fn describe_execution(e: &sculpt_topo::ExecutionModel) -> String {
         } => {
             format!("slip {p_slip} per step, budget {budget_factor}× the path")
         }
+    }
+}
+
+impl<'s> Setting<'s> {
+    /// The setting of `scenario` with final reward `r` (its world, graph,
+    /// task, learning parameters and execution model; P known as the
+    /// execution model states it), named after the scenario.
+    ///
+    /// # Errors
+    /// The scenario's known probabilities (estimated by Monte Carlo for
+    /// the slip model) could not be had.
+    pub fn of(scenario: &'s Scenario, r: f64) -> Result<Setting<'s>, ExperimentError> {
+        setting(scenario.name(), scenario, r)
     }
 }
 

@@ -562,6 +562,98 @@ impl Setting<'_> {
     }
 }
 
+/// A condition's reference: the greedy route from the start it converges
+/// to with P known, and that route's true value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reference {
+    /// The route, start first.
+    pub route: Vec<StateId>,
+    /// Its true value from the start.
+    pub value: f64,
+}
+
+/// One P-learnt run's learning-speed measures, as [`study`] computes them
+/// for each seed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeedMeasure {
+    /// Cumulative regret over the budget's episodes, in units of the
+    /// reference's value.
+    pub regret: f64,
+    /// Time to the reference route (executions; censored when it never
+    /// settled on it within the budget less the [`WINDOW`]).
+    pub time: Outcome,
+    /// The greedy route at the end of the budget.
+    pub final_route: Vec<StateId>,
+    /// That route's true value.
+    pub final_value: f64,
+}
+
+/// The per-seed pieces of [`study`], for runs that are scheduled one by one
+/// (a sweep): the same computations, so a sweep of seeds `0..n` reproduces
+/// a study of `n` seeds exactly.
+impl Setting<'_> {
+    /// The reference of the condition with `advice` given before learning.
+    ///
+    /// # Errors
+    /// The learner's refusal of the advice, or of the parameters.
+    pub fn reference_of(&self, advice: &[Advice]) -> Result<Reference, ExperimentError> {
+        let (route, value) = self.reference(&Self::condition(advice))?;
+        Ok(Reference { route, value })
+    }
+
+    /// The floor of the time to `route` with P learnt: the earliest
+    /// execution after which any learner's greedy route can be `route`
+    /// ([`Study::floor_executions`] for the baseline's reference).
+    ///
+    /// # Errors
+    /// As [`Setting::reference_of`].
+    pub fn learnt_floor(&self, route: &[StateId]) -> Result<usize, ExperimentError> {
+        let prior = Counts::new(self.graph, 1.0, 1.0)?.probabilities(self.graph);
+        self.floor(Update::Synchronous, &prior, route)
+    }
+
+    /// The P-learnt run `seed` of the condition with `advice`, measured
+    /// against its `reference` over `budget`'s episodes (its `seeds` are
+    /// ignored).
+    ///
+    /// # Errors
+    /// A budget with no more episodes than the [`WINDOW`] or ε outside
+    /// [0, 1]; the learner's or simulator's errors.
+    pub fn measure(
+        &self,
+        advice: &[Advice],
+        reference: &Reference,
+        budget: &Budget,
+        seed: u64,
+    ) -> Result<SeedMeasure, ExperimentError> {
+        check_budget(&Budget {
+            seeds: 1,
+            ..*budget
+        })?;
+        let trace = self.learnt_run(&Self::condition(advice), budget, seed)?;
+        let horizon = Horizon {
+            episodes: budget.episodes,
+            window: WINDOW,
+        };
+        let last = trace
+            .final_route(budget.episodes)
+            .expect("an episode has at least one execution");
+        Ok(SeedMeasure {
+            regret: trace.regret(reference.value, budget.episodes) / reference.value,
+            time: trace.time_to(Criterion::Route(&reference.route), horizon),
+            final_route: last.route.clone(),
+            final_value: last.value,
+        })
+    }
+
+    fn condition(advice: &[Advice]) -> Condition {
+        Condition {
+            label: String::new(),
+            advice: advice.to_vec(),
+        }
+    }
+}
+
 /// A condition's P-learnt runs with its reference.
 struct Runs {
     route: Vec<StateId>,
@@ -879,12 +971,51 @@ fn compare(
     salt: u64,
 ) -> Comparison {
     let (ra, rb) = (runs[0].regret(h.episodes), runs[1].regret(h.episodes));
-    let d: Vec<f64> = rb.iter().zip(&ra).map(|(b, a)| b - a).collect();
+    let (ta, tb) = (runs[0].route_times(h), runs[1].route_times(h));
+    compare_paired(
+        [baseline, other],
+        claims_lower,
+        [(&ra, &ta), (&rb, &tb)],
+        floor_executions,
+        salt.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ h.episodes as u64,
+    )
+}
+
+/// The paired comparison of two conditions' runs of the same seeds, in the
+/// same order: `runs[0]` the baseline's (regret, time) per seed, `runs[1]`
+/// the other's. Exactly what [`study`] reports for each condition against
+/// the first: the signed-rank test and seeded bootstrap intervals of the
+/// median regret difference (other − baseline), the sign test on the
+/// ordered times, and the floor (`floor_executions`, see
+/// [`Setting::learnt_floor`]). `salt` seeds the bootstrap; [`study`] uses
+/// the condition's index times 0x9E37_79B9_7F4A_7C15, XOR the budget's
+/// episodes.
+///
+/// # Panics
+/// If the two conditions have different numbers of runs, or none.
+pub fn compare_paired(
+    labels: [&str; 2],
+    claims_lower: bool,
+    runs: [(&[f64], &[Outcome]); 2],
+    floor_executions: usize,
+    salt: u64,
+) -> Comparison {
+    let [(ra, ta), (rb, tb)] = runs;
+    assert!(
+        !ra.is_empty() && ra.len() == rb.len() && ta.len() == ra.len() && tb.len() == ra.len(),
+        "paired runs: {} and {} regrets, {} and {} times",
+        ra.len(),
+        rb.len(),
+        ta.len(),
+        tb.len()
+    );
+    let [baseline, other] = labels;
+    let d: Vec<f64> = rb.iter().zip(ra).map(|(b, a)| b - a).collect();
     let n = d.len();
-    let seed = 0xB007_5EED ^ salt.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ h.episodes as u64;
+    let seed = 0xB007_5EED ^ salt;
     let stat = |idx: &[usize]| median_of(idx, &d);
     let ci = |level| bootstrap_interval(n, &stat, level, RESAMPLES, seed).unwrap_or((0.0, 0.0));
-    let base_median = quantile(&ra, 0.5).unwrap_or(0.0);
+    let base_median = quantile(ra, 0.5).unwrap_or(0.0);
     let regret = PairedRegret {
         n,
         lower: d.iter().filter(|&&x| x < 0.0).count(),
@@ -897,9 +1028,8 @@ fn compare(
         wilcoxon: wilcoxon_signed_rank(&d),
         p_holm: None,
     };
-    let (ta, tb) = (runs[0].route_times(h), runs[1].route_times(h));
     let orders: Vec<Option<std::cmp::Ordering>> =
-        ta.iter().zip(&tb).map(|(&a, &b)| order(a, b)).collect();
+        ta.iter().zip(tb).map(|(&a, &b)| order(a, b)).collect();
     let count = |o| orders.iter().filter(|&&x| x == Some(o)).count();
     let (faster, slower, same) = (
         count(std::cmp::Ordering::Less),
@@ -924,7 +1054,7 @@ fn compare(
         ci95: bootstrap_interval(n, &net_of, 0.95, RESAMPLES, seed ^ 0x71).unwrap_or((0.0, 0.0)),
         sign_p: sign_test(faster, slower),
     };
-    let base_time = CensoredSummary::new(&ta);
+    let base_time = CensoredSummary::new(ta);
     Comparison {
         baseline: baseline.into(),
         other: other.into(),

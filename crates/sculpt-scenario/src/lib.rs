@@ -28,6 +28,9 @@
 //!   scenario can be one self-contained text.
 //! - [`Scenario::parse_uploaded`] parses a scenario from a client,
 //!   refusing at its place any file name in it: it never reads a file.
+//! - [`Fragment`] is timeline steps by names, as a sweep file holds them;
+//!   [`Scenario::variant`] is a scenario with another final reward, seed or
+//!   timeline, validated as a file is.
 //! - [`Scenario::to_ron`] writes a scenario (with a timeline and
 //!   expectations of the caller's) back as such a text, world inline,
 //!   which replays to the same phases.
@@ -55,6 +58,7 @@ mod replay;
 mod replayer;
 mod scenario;
 mod spans;
+mod variant;
 mod write;
 
 pub use crate::builder::ScenarioBuilder;
@@ -70,3 +74,4 @@ pub struct ReadmeDoctests;
 pub use crate::replay::{PairRow, Phase, Replay, Verdict};
 pub use crate::replayer::Replayer;
 pub use crate::scenario::{Check, Expectation, ProbabilitySource, Scenario, Step};
+pub use crate::variant::{Edit, Fragment, Variant};

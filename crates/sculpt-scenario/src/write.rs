@@ -49,7 +49,7 @@ impl Scenario {
         crate::builder::lower(self.saved_dto(timeline, expect), &file, anything)
     }
 
-    fn saved_dto(&self, timeline: &[Step], expect: &[Expectation]) -> ScenarioDto {
+    pub(crate) fn saved_dto(&self, timeline: &[Step], expect: &[Expectation]) -> ScenarioDto {
         ScenarioDto {
             name: self.name.clone(),
             description: self.description.clone(),

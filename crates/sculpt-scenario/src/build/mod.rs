@@ -3,7 +3,7 @@
 
 mod learning;
 mod task;
-mod timeline;
+pub(crate) mod timeline;
 mod world;
 
 use sculpt_advice::{Graph, StateId};

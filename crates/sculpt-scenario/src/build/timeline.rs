@@ -53,7 +53,11 @@ pub(super) fn build_timeline(
     Ok(timeline)
 }
 
-fn advice(r: &RecommendDto, names: &Names<'_>, at: &str) -> Result<Advice, ScenarioError> {
+pub(crate) fn advice(
+    r: &RecommendDto,
+    names: &Names<'_>,
+    at: &str,
+) -> Result<Advice, ScenarioError> {
     let arg = |k: usize| format!("{at}.0.{k}");
     Ok(match r {
         RecommendDto::Pair(a, b) => {
