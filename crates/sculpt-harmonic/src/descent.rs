@@ -57,10 +57,11 @@ impl Field {
     /// ever to a strictly higher value or onto a goal cell (ψ = 1) at least
     /// as high, so the path cannot repeat a cell. The goal rule matters
     /// where ψ is exactly 1 beside the goal set, for instance at a free cell
-    /// whose four orthogonal neighbours are all goals. On a plateau at the
-    /// goals' level with no goal beside it (a pocket of free cells enclosed
-    /// by goals, where the clamped ψ is 1) it takes the fewest level moves
-    /// to a goal.
+    /// whose four orthogonal neighbours are all goals. Where nothing is
+    /// higher, the cell is on a plateau (equal values, which the discrete
+    /// Laplace equation allows): the controller takes the fewest level moves
+    /// to a cell from which it can climb again, or to a goal, so it still
+    /// never repeats a cell.
     ///
     /// Reachability is decided exactly from the connected components of the
     /// map before any value is read.
@@ -70,8 +71,8 @@ impl Field {
     /// [`HarmonicError::Unreachable`] (another component);
     /// [`HarmonicError::Underflow`] when ψ is exactly 0 at a connected start
     /// (the field underflowed f64) and [`HarmonicError::Stalled`] when no
-    /// neighbour is strictly higher, none is a level goal and no plateau
-    /// leads to one (a numerically flat field). The
+    /// neighbour is strictly higher, none is a level goal and the plateau has
+    /// no exit (rounding made a flat spot a local maximum). The
     /// controller never wanders: it stops and says why.
     pub fn descend(&self, start: Cell) -> Result<GridPath, HarmonicError> {
         check_start(&self.grid, self.components(), self.goals.cells(), start)?;
@@ -271,12 +272,12 @@ pub(crate) fn climb(
                 here = next;
             }
             Err(stalled) => {
-                let rest = plateau_path(grid, goals, here, &value).ok_or(stalled)?;
-                for w in rest.windows(2) {
+                let level = plateau_path(grid, goals, here, &value).ok_or(stalled)?;
+                for w in level.windows(2) {
                     length += step_length(w[0], w[1]);
                 }
-                cells.extend_from_slice(&rest[1..]);
-                break;
+                here = *level.last().expect("a path");
+                cells.extend_from_slice(&level[1..]);
             }
         }
     }
@@ -291,12 +292,17 @@ fn step_length(a: Cell, b: Cell) -> f64 {
     }
 }
 
-/// On a plateau at the goals' level — cells whose value equals `here`'s and
-/// a goal's, as in a pocket of free cells enclosed by goals, where ψ is 1
-/// once clamped — the fewest legal moves through level cells to a goal
-/// (`here` first, the goal last; ties to the earlier move), breadth first.
-/// `None` when no goal is level with `here` within its plateau: a
-/// numerically flat field elsewhere stalls.
+/// Where no neighbour is strictly higher and none is a level goal, the cell
+/// lies on a plateau of the field: a connected set of cells of equal value.
+/// The discrete Laplace equation allows them (a cell whose four neighbours
+/// all hold its value, or a pocket enclosed by goals, where the clamped ψ
+/// is 1), but in exact arithmetic every plateau below the goals' value has
+/// a cell with a strictly higher neighbour, and one at their value holds a
+/// goal. This is the fewest legal moves through level cells from `here` to
+/// the first such exit — a goal or a cell with a strictly higher move —
+/// breadth first, ties to the earlier move (`here` first, the exit last).
+/// `None` when the plateau has no exit: rounding made a flat spot a local
+/// maximum, and the controller stalls.
 fn plateau_path(
     grid: &Grid,
     goals: &[Cell],
@@ -304,22 +310,24 @@ fn plateau_path(
     value: &impl Fn(usize) -> f64,
 ) -> Option<Vec<Cell>> {
     let cols = grid.cols();
-    let v = value(here.row * cols + here.col);
+    let at = |c: Cell| value(c.row * cols + c.col);
+    let v = at(here);
+    let exit = |c: Cell| goals.binary_search(&c).is_ok() || grid.moves(c).any(|(n, _)| at(n) > v);
     let mut parent: std::collections::HashMap<Cell, Cell> = std::collections::HashMap::new();
     let mut queue = std::collections::VecDeque::from([here]);
     parent.insert(here, here);
     while let Some(c) = queue.pop_front() {
         for (n, _) in grid.moves(c) {
-            if parent.contains_key(&n) || value(n.row * cols + n.col) != v {
+            if parent.contains_key(&n) || at(n) != v {
                 continue;
             }
             parent.insert(n, c);
-            if goals.binary_search(&n).is_ok() {
+            if exit(n) {
                 let mut path = vec![n];
-                let mut at = n;
-                while at != here {
-                    at = parent[&at];
-                    path.push(at);
+                let mut step = n;
+                while step != here {
+                    step = parent[&step];
+                    path.push(step);
                 }
                 path.reverse();
                 return Some(path);
@@ -524,6 +532,59 @@ mod tests {
             0.0, 0.0, 0.0, 0.0,
         ];
         assert!(level(&v, &[Cell::new(0, 1)], Cell::new(1, 1)).is_err());
+    }
+
+    #[test]
+    fn descend_crosses_a_plateau_by_the_fewest_level_moves() {
+        // (2, 0) at 0.3 has only level neighbours (0.3) and lower ones. The
+        // plateau {(1,0), (1,1), (2,0), (2,1)} is searched breadth first:
+        // up, (1, 0), comes first and is an exit (its diagonal (0, 1) is
+        // 0.6). The climb goes on from there, to (0, 1) and the goal (0, 2).
+        let f = field(
+            &["...", "...", "..."],
+            &[Cell::new(0, 2)],
+            &[0.1, 0.6, 1.0, 0.3, 0.3, 0.2, 0.3, 0.3, 0.1],
+        );
+        let p = f.descend(Cell::new(2, 0)).unwrap();
+        assert_eq!(
+            p.cells,
+            [
+                Cell::new(2, 0),
+                Cell::new(1, 0),
+                Cell::new(0, 1),
+                Cell::new(0, 2)
+            ]
+        );
+        assert_eq!(p.length, 1.0 + SQRT_2 + 1.0);
+        assert_eq!(
+            f.ascent_step(Cell::new(2, 0)).unwrap(),
+            Some(Cell::new(1, 0))
+        );
+        // Two level moves: (1, 0) is lower now, (1, 1) the only exit, reached
+        // by the diagonal from (2, 0).
+        let f = field(
+            &["...", "...", "..."],
+            &[Cell::new(0, 2)],
+            &[0.1, 0.6, 1.0, 0.2, 0.3, 0.2, 0.3, 0.3, 0.1],
+        );
+        let p = f.descend(Cell::new(2, 0)).unwrap();
+        assert_eq!(p.cells, [Cell::new(2, 0), Cell::new(1, 1), Cell::new(0, 2)]);
+        assert_eq!(p.length, 2.0 * SQRT_2);
+        // A plateau with no exit stalls where it started.
+        #[rustfmt::skip]
+        let flat = field(
+            &FREE_3X4,
+            &[Cell::new(0, 3)],
+            &[
+                0.1, 0.1, 0.1, 1.0,
+                0.3, 0.3, 0.1, 0.5,
+                0.3, 0.3, 0.1, 0.2,
+            ],
+        );
+        assert!(matches!(
+            flat.descend(Cell::new(2, 0)),
+            Err(HarmonicError::Stalled { cell, .. }) if cell == Cell::new(2, 0)
+        ));
     }
 
     #[test]

@@ -43,7 +43,7 @@ fn check_field(field: &Field) {
 }
 
 /// The descent reaches a goal from every connected free cell, strictly
-/// climbing (or level at ψ = 1: onto a goal, or across the goals' plateau), without
+/// climbing (or level, across a plateau or onto a level goal), without
 /// repeating a cell and without cutting corners.
 fn check_descent_everywhere(field: &Field) {
     let g = field.grid();
@@ -59,16 +59,15 @@ fn check_descent_everywhere(field: &Field) {
             .descend(start)
             .unwrap_or_else(|e| panic!("from {start}: {e}"));
         assert_eq!(path.cells[0], start);
+        let mut seen = path.cells.clone();
+        seen.sort();
+        seen.dedup();
+        assert_eq!(seen.len(), path.cells.len(), "a repeated cell from {start}");
         assert!(field.goals().cells().contains(path.cells.last().unwrap()));
         for w in path.cells.windows(2) {
             let (a, b) = (w[0], w[1]);
-            // Level only at the goals' value: onto a goal, or across their
-            // plateau.
-            let level = field.psi(b) == field.psi(a) && field.psi(a) == 1.0;
-            assert!(
-                field.psi(b) > field.psi(a) || level,
-                "not climbing at {a} -> {b}"
-            );
+            // Level only across a plateau or onto a level goal.
+            assert!(field.psi(b) >= field.psi(a), "not climbing at {a} -> {b}");
             let (dr, dc) = (a.row.abs_diff(b.row), a.col.abs_diff(b.col));
             assert!(dr <= 1 && dc <= 1 && dr + dc >= 1);
             assert!(g.is_free(b));

@@ -20,10 +20,11 @@ fn neighbours(f: &Field, g: &Grid, c: Cell) -> [f64; 4] {
 
 /// No interior extremum: every free non-goal cell lies between the smallest
 /// and largest of its neighbours (to a relative 1e-14, plus `slack` in
-/// absolute terms), and, for an exact solve (`slack == 0`), where ψ > 0 it
-/// has a strictly higher neighbour unless it is at the goals' level 1 (so
-/// the descent can always climb; at level 1 it moves onto a level goal or
-/// across the plateau, which the descent checks test).
+/// absolute terms), and, for an exact solve (`slack == 0`), ψ = 0 only
+/// where the goals cannot be reached. A strictly higher neighbour is not
+/// required: the discrete equation allows plateaus (on a 3×6 map a cell
+/// and its four neighbours are all exactly 1/3), which the controller
+/// crosses; the descent checks test that it reaches a goal from every cell.
 ///
 /// Relaxation controls the residual, not tiny values, so SOR is checked with
 /// an absolute slack of its tolerance scale.
@@ -56,17 +57,7 @@ fn check_maximum_principle(f: &Field, slack: f64) -> Result<(), TestCaseError> {
         if slack > 0.0 {
             continue;
         }
-        if psi > 0.0 {
-            // At the goals' level (ψ = 1 exactly, beside the goals or on a
-            // plateau enclosed by them) the descent check below decides.
-            prop_assert!(
-                hi > psi || psi == 1.0,
-                "no strictly higher neighbour at {}: psi {:e}, max {:e}",
-                c,
-                psi,
-                hi
-            );
-        } else {
+        if psi == 0.0 {
             prop_assert!(!f.is_reachable_from(c), "psi = 0 at connected {}", c);
         }
     }
@@ -98,6 +89,11 @@ proptest! {
         for start in g.free_cells().filter(|&c| f.is_reachable_from(c)) {
             let p = f.descend(start).map_err(|e| TestCaseError::fail(format!("from {start}: {e}")))?;
             prop_assert!(f.goals().cells().contains(p.cells.last().unwrap()));
+            prop_assert!(p.cells.windows(2).all(|w| f.psi(w[1]) >= f.psi(w[0])));
+            let mut seen = p.cells.clone();
+            seen.sort();
+            seen.dedup();
+            prop_assert_eq!(seen.len(), p.cells.len());
         }
     }
 
