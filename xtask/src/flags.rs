@@ -60,6 +60,41 @@ xflags::xflags! {
             /// Rewrite the golden report and docs/figure4.svg from this run.
             optional --bless
         }
+        /// Run a sweep file's runs (or one shard of them) into a records folder.
+        ///
+        /// Each run's record is one JSON file in DIR/records, written whole
+        /// (temporary name, then rename); a rerun skips the records present,
+        /// so it resumes. A run that fails is recorded with its error.
+        /// docs/sweeps.md describes the sweep file and the shards. Exit
+        /// status 1 when a record cannot be written (those written are
+        /// kept), 2 on bad input.
+        cmd sweep {
+            /// The sweep file (RON).
+            required file: PathBuf
+            /// The records folder (required; made if missing).
+            required --out out: PathBuf
+            /// Run shard I of N only (1-based: 1/N to N/N): the keys whose
+            /// stable hash mod N is I − 1.
+            optional --shard shard: String
+            /// Keep the first N seeds of the file (a quick look; a sweep of
+            /// its own, in its own folder).
+            optional --seeds seeds: usize
+            /// Runs at a time (default: the machine's cores).
+            optional --jobs jobs: usize
+        }
+        /// Merge a records folder: every key once, sorted, summarised.
+        ///
+        /// Checks that every key of the sweep is recorded exactly once
+        /// (exit status 1 naming up to 10 missing or duplicate keys), sorts
+        /// the records by key and adds the summary per condition and the
+        /// paired comparisons with the baseline. The file is byte-identical
+        /// whatever the shards, their order or the engine.
+        cmd merge {
+            /// The records folder of `sweep --out`.
+            required dir: PathBuf
+            /// The merged file to write (required).
+            required --out out: PathBuf
+        }
         /// Print the harmonic controller's path from a start cell to a goal.
         ///
         /// One ROW,COL per line, start first, goal last. Exit status 1 when

@@ -19,6 +19,7 @@ mod potential;
 mod report;
 mod reproduce_paper;
 mod run;
+mod sweep;
 
 use std::ffi::OsString;
 use std::process::ExitCode;
@@ -111,6 +112,8 @@ fn main() -> ExitCode {
         flags::XtaskCmd::Check(cmd) => cmd.run(),
         flags::XtaskCmd::ReproducePaper(cmd) => cmd.run(),
         flags::XtaskCmd::Advise(cmd) => cmd.run(),
+        flags::XtaskCmd::Sweep(cmd) => cmd.run(),
+        flags::XtaskCmd::Merge(cmd) => cmd.run(),
         flags::XtaskCmd::Help(cmd) => help(cmd.command.as_deref()),
     };
     match result {
