@@ -187,7 +187,7 @@ fn a_shard_killed_mid_way_leaves_whole_records_and_a_rerun_completes_it() {
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
     let whole = all_whole(&out);
-    assert!(whole >= 20 && whole < 1200, "{whole} records");
+    assert!((20..1200).contains(&whole), "{whole} records");
     let o = xtask(&[
         "merge",
         out.to_str().unwrap(),
