@@ -349,6 +349,8 @@ mod tests {
                 "run",
                 "check",
                 "reproduce-paper",
+                "sweep",
+                "merge",
                 "path",
                 "advise",
                 "help"

@@ -347,11 +347,13 @@ fn a_closed_pipe_ends_quietly() {
 }
 
 /// The commands of the grammar, in the order the help lists them.
-const COMMANDS: [&str; 7] = [
+const COMMANDS: [&str; 9] = [
     "potential",
     "run",
     "check",
     "reproduce-paper",
+    "sweep",
+    "merge",
     "path",
     "advise",
     "help",

@@ -33,7 +33,29 @@ const FILES: &[(&str, &[u8])] = &[
     file!("maps/turtlebot3_world/map.yaml"),
     file!("maps/turtlebot3_world/map.pgm"),
     file!("maps/turtlebot3_world/README.md"),
+    file!("sweeps/advice-speedup.ron"),
 ];
+
+/// The bundled sweeps' names (`scenarios/sweeps/NAME.ron`).
+pub(crate) const SWEEPS: [&str; 1] = ["advice-speedup"];
+
+/// The path of bundled sweep `name`, written out with the scenarios it
+/// names.
+pub(crate) fn sweep_path(name: &str) -> Result<PathBuf, String> {
+    if !SWEEPS.contains(&name) {
+        return Err(format!(
+            "no bundled sweep named {name:?}; the bundled ones are {}",
+            SWEEPS.join(", ")
+        ));
+    }
+    let root = materialise().map_err(|e| {
+        format!(
+            "cannot write the bundled scenarios to {}: {e}",
+            cache_root().display()
+        )
+    })?;
+    Ok(root.join("sweeps").join(format!("{name}.ron")))
+}
 
 /// The bundled scenarios' names.
 pub(crate) const NAMES: [&str; 4] = ["paper", "adversarial", "turtlebot3", "generated"];

@@ -22,12 +22,20 @@ mod names;
 mod render;
 mod reward;
 mod scenario;
+mod sweep;
 
 pyo3::create_exception!(
     _sculpt,
     ScenarioError,
     pyo3::exceptions::PyValueError,
     "A scenario file that does not load: `.path`, `.line`, `.column` (None where the error has no place) and the CLI's message."
+);
+
+pyo3::create_exception!(
+    _sculpt,
+    SweepError,
+    pyo3::exceptions::PyRuntimeError,
+    "A sweep that cannot be loaded, run or merged: a bad sweep file (with its place), a shard that does not exist, a records folder of another sweep, a record that cannot be written (those written are kept), keys missing or recorded twice. `.kind` is one of \"invalid\", \"read\", \"shard\", \"other-sweep\", \"write\", \"records\", \"incomplete\"."
 );
 
 /// A Rust value as Python data: serialised to JSON and read back with
@@ -88,6 +96,11 @@ fn _sculpt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bundled::bundled_path, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_ansi, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_rgb, m)?)?;
+    m.add("SweepError", m.py().get_type::<SweepError>())?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_manifest, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_shard, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::bundled_sweep_path, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -17,6 +17,9 @@ A thin face over the Rust crates (no engine logic is written in Python):
   :class:`sculpt.wrappers.CompositeRewardWrapper`.
 - :func:`reproduce_paper` runs the paper's experiment and returns its
   claims and tables as data.
+- :mod:`sculpt.sweep` runs sweep files (scenarios × seeds × rewards ×
+  advice schedules) in shards on a process pool or Ray, resumably, and
+  merges them exactly (:class:`SweepError`).
 
 See docs/python.md in the repository.
 """
@@ -28,12 +31,13 @@ from ._sculpt import (
     Learner,
     Scenario,
     ScenarioError,
+    SweepError,
     __version__,
     bundled_path,
     reproduce_paper,
 )
 from .envs import MAX_EPISODE_STEPS, SculptEnv, SculptVectorEnv, make_env, register_envs
-from . import wrappers
+from . import sweep, wrappers
 
 __all__ = [
     "CompositeReward",
@@ -42,12 +46,14 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "SculptEnv",
+    "SweepError",
     "SculptVectorEnv",
     "__version__",
     "bundled_path",
     "make_env",
     "register_envs",
     "reproduce_paper",
+    "sweep",
     "wrappers",
 ]
 
