@@ -38,8 +38,8 @@ use serde::Serialize;
 use crate::ExperimentError;
 use crate::claim::{Claim, ClaimId, Measure, Verdict};
 use crate::stats::{
-    CensoredSummary, Outcome, Quartiles, SignedRank, bootstrap_interval, format_p, quantile,
-    sign_test, wilcoxon_signed_rank,
+    CensoredSummary, Outcome, Quartiles, SignedRank, bootstrap_interval, bootstrap_intervals,
+    format_p, quantile, sign_test, wilcoxon_signed_rank,
 };
 use crate::trace::{Criterion, Horizon, Trace};
 
@@ -957,8 +957,11 @@ fn order(baseline: Outcome, other: Outcome) -> Option<std::cmp::Ordering> {
 }
 
 fn median_of(idx: &[usize], d: &[f64]) -> f64 {
-    let v: Vec<f64> = idx.iter().map(|&i| d[i]).collect();
-    quantile(&v, 0.5).unwrap_or(0.0)
+    let mut v: Vec<f64> = idx.iter().map(|&i| d[i]).collect();
+    if v.is_empty() {
+        return 0.0;
+    }
+    crate::stats::quantile_in_place(&mut v, 0.5)
 }
 
 fn compare(
@@ -1014,7 +1017,8 @@ pub fn compare_paired(
     let n = d.len();
     let seed = 0xB007_5EED ^ salt;
     let stat = |idx: &[usize]| median_of(idx, &d);
-    let ci = |level| bootstrap_interval(n, &stat, level, RESAMPLES, seed).unwrap_or((0.0, 0.0));
+    let cis = bootstrap_intervals(n, &stat, &[0.95, 0.90], RESAMPLES, seed)
+        .unwrap_or_else(|| vec![(0.0, 0.0); 2]);
     let base_median = quantile(ra, 0.5).unwrap_or(0.0);
     let regret = PairedRegret {
         n,
@@ -1022,8 +1026,8 @@ pub fn compare_paired(
         higher: d.iter().filter(|&&x| x > 0.0).count(),
         equal: d.iter().filter(|&&x| x == 0.0).count(),
         median_difference: quantile(&d, 0.5).unwrap_or(0.0),
-        ci95: ci(0.95),
-        ci90: ci(0.90),
+        ci95: cis[0],
+        ci90: cis[1],
         margin: EQUIVALENCE_MARGIN * base_median,
         wilcoxon: wilcoxon_signed_rank(&d),
         p_holm: None,

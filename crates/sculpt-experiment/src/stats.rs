@@ -277,9 +277,20 @@ pub fn quantile(xs: &[f64], q: f64) -> Option<f64> {
     if xs.is_empty() {
         return None;
     }
-    let mut sorted = xs.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    Some(quantile_sorted(&sorted, q))
+    Some(quantile_in_place(&mut xs.to_vec(), q))
+}
+
+/// [`quantile`] of a non-empty `v`, reordering it. The one or two order
+/// statistics type 7 needs, by selection (O(n)): the same values a full
+/// sort gives (`total_cmp` orders them).
+pub(crate) fn quantile_in_place(v: &mut [f64], q: f64) -> f64 {
+    let h = (v.len() - 1) as f64 * q.clamp(0.0, 1.0);
+    let (lo, frac) = (h.floor() as usize, h - h.floor());
+    let (_, &mut at, rest) = v.select_nth_unstable_by(lo, f64::total_cmp);
+    match rest.iter().copied().min_by(f64::total_cmp) {
+        Some(next) if frac > 0.0 => at + frac * (next - at),
+        _ => at,
+    }
 }
 
 fn quantile_sorted(sorted: &[f64], q: f64) -> f64 {
@@ -446,6 +457,19 @@ pub fn bootstrap_interval(
     resamples: usize,
     seed: u64,
 ) -> Option<(f64, f64)> {
+    bootstrap_intervals(n, statistic, &[level], resamples, seed).map(|v| v[0])
+}
+
+/// [`bootstrap_interval`] at several `levels` from one set of resamples:
+/// the same intervals as one call per level with the same `seed`, for the
+/// work of one.
+pub fn bootstrap_intervals(
+    n: usize,
+    statistic: &dyn Fn(&[usize]) -> f64,
+    levels: &[f64],
+    resamples: usize,
+    seed: u64,
+) -> Option<Vec<(f64, f64)>> {
     if n == 0 || resamples == 0 {
         return None;
     }
@@ -460,11 +484,18 @@ pub fn bootstrap_interval(
         })
         .collect();
     stats.sort_by(f64::total_cmp);
-    let tail = (1.0 - level) / 2.0;
-    Some((
-        quantile_sorted(&stats, tail),
-        quantile_sorted(&stats, 1.0 - tail),
-    ))
+    Some(
+        levels
+            .iter()
+            .map(|level| {
+                let tail = (1.0 - level) / 2.0;
+                (
+                    quantile_sorted(&stats, tail),
+                    quantile_sorted(&stats, 1.0 - tail),
+                )
+            })
+            .collect(),
+    )
 }
 
 /// Holm's step-down adjustment of the p-values of a family of tests (any
@@ -601,6 +632,52 @@ mod tests {
             log_rank(&[Outcome::censored(1.0)], &[Outcome::censored(2.0)]),
             (0.0, 1.0)
         );
+    }
+
+    proptest::proptest! {
+        /// Selection gives bit for bit what a full sort gives, ties,
+        /// signed zeros, infinities and NaN included.
+        #[test]
+        fn quantile_by_selection_is_the_sorted_one(
+            xs in proptest::collection::vec(
+                proptest::prop_oneof![
+                    -1e3f64..1e3,
+                    proptest::strategy::Just(0.0),
+                    proptest::strategy::Just(-0.0),
+                    proptest::strategy::Just(f64::INFINITY),
+                    proptest::strategy::Just(f64::NAN),
+                    proptest::strategy::Strategy::prop_map(0i32..5, f64::from),
+                ],
+                1..60,
+            ),
+            q in 0.0f64..=1.0,
+        ) {
+            let mut sorted = xs.clone();
+            sorted.sort_by(f64::total_cmp);
+            let want = quantile_sorted(&sorted, q);
+            let got = quantile(&xs, q).unwrap();
+            proptest::prop_assert_eq!(got.to_bits(), want.to_bits(), "{:?} at {}", xs, q);
+        }
+    }
+
+    #[test]
+    fn bootstrap_intervals_are_the_one_level_intervals() {
+        let d: Vec<f64> = (0..37)
+            .map(|i| ((i * 7919) % 101) as f64 / 10.0 - 3.0)
+            .collect();
+        let stat =
+            |idx: &[usize]| quantile(&idx.iter().map(|&i| d[i]).collect::<Vec<_>>(), 0.5).unwrap();
+        let both = bootstrap_intervals(d.len(), &stat, &[0.95, 0.9], 500, 17).unwrap();
+        assert_eq!(
+            both[0],
+            bootstrap_interval(d.len(), &stat, 0.95, 500, 17).unwrap()
+        );
+        assert_eq!(
+            both[1],
+            bootstrap_interval(d.len(), &stat, 0.9, 500, 17).unwrap()
+        );
+        assert!(both[1].0 >= both[0].0 && both[1].1 <= both[0].1);
+        assert!(bootstrap_intervals(0, &stat, &[0.95], 500, 17).is_none());
     }
 
     #[test]

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use sculpt_experiment::stats::{CensoredSummary, Outcome as Time, Quartiles, holm};
 use sculpt_experiment::{Comparison, Verdict, compare_paired};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::SweepError;
@@ -130,7 +131,7 @@ fn read_records(dir: &Path) -> Result<Vec<Record>, SweepError> {
         .collect();
     names.sort();
     names
-        .iter()
+        .par_iter()
         .map(|p| {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| records_error(p, format!("cannot read: {e}")))?;

@@ -37,7 +37,7 @@ from ._sculpt import (
     reproduce_paper,
 )
 from .envs import MAX_EPISODE_STEPS, SculptEnv, SculptVectorEnv, make_env, register_envs
-from . import sweep, wrappers
+from . import wrappers
 
 __all__ = [
     "CompositeReward",
@@ -58,3 +58,13 @@ __all__ = [
 ]
 
 register_envs()
+
+
+def __getattr__(name: str):
+    # sculpt.sweep is imported on first use, so that `python3 -m sculpt.sweep`
+    # runs it as a script without a second copy in sys.modules.
+    if name == "sweep":
+        import importlib
+
+        return importlib.import_module(".sweep", __name__)
+    raise AttributeError(f"module 'sculpt' has no attribute {name!r}")
