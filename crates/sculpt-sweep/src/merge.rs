@@ -4,9 +4,9 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
+use rayon::prelude::*;
 use sculpt_experiment::stats::{CensoredSummary, Outcome as Time, Quartiles, holm};
 use sculpt_experiment::{Comparison, Verdict, compare_paired};
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::SweepError;
