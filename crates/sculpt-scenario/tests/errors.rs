@@ -22,6 +22,18 @@ fn dir() -> PathBuf {
     dir
 }
 
+/// Writes a test file whole (a temporary name, then a rename): tests run
+/// in parallel and some write the same case file, so a reader must never
+/// see one truncated mid-write.
+fn write_file(path: impl AsRef<std::path::Path>, bytes: impl AsRef<[u8]>) {
+    let path = path.as_ref();
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = path.with_extension(format!("tmp{}-{n}", std::process::id()));
+    std::fs::write(&tmp, bytes).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
 const MARK: char = '‸';
 
 /// 1-based line:column (in characters) of the marker.
@@ -37,7 +49,7 @@ fn marker(text: &str) -> Option<String> {
 /// it; the error, its folder stripped.
 fn error_of(name: &str, text: &str) -> (ScenarioError, String) {
     let file = dir().join(name);
-    std::fs::write(&file, text.replace(MARK, "")).unwrap();
+    write_file(&file, text.replace(MARK, ""));
     let e = match Scenario::load(&file) {
         Ok(_) => panic!("{name} should not load"),
         Err(e) => e,
@@ -76,7 +88,7 @@ fn with(replacements: &[(&str, &str)]) -> String {
 #[test]
 fn the_template_is_good() {
     let file = dir().join("good.ron");
-    std::fs::write(&file, GOOD).unwrap();
+    write_file(&file, GOOD);
     let s = Scenario::load(&file).unwrap();
     assert!(s.replay().unwrap().passed());
 }
@@ -353,7 +365,7 @@ fn every_error_points_at_its_value() {
 #[test]
 fn points_file_errors_point_into_it() {
     let points = |name: &str, text: &str| {
-        std::fs::write(dir().join(name), text.replace(MARK, "")).unwrap();
+        write_file(dir().join(name), text.replace(MARK, ""));
         with(&[("../../scenarios/worlds/paper/points.txt", name)])
     };
     let base = std::fs::read_to_string(root().join("scenarios/worlds/paper/points.txt")).unwrap();
@@ -426,7 +438,7 @@ fn io_errors_say_what_is_wrong() {
         "{folder}"
     );
     let file = dir().join("binary.ron");
-    std::fs::write(&file, [0x53, 0x63, 0xff, 0xfe, 0x00, 0x01]).unwrap();
+    write_file(&file, [0x53, 0x63, 0xff, 0xfe, 0x00, 0x01]);
     let binary = Scenario::load(&file).unwrap_err().to_string();
     assert!(binary.ends_with("binary.ron:1:3: not UTF-8 text (invalid byte at offset 2): is this a binary file? (hint: a scenario is a RON text file, `Scenario(...)`)"), "{binary}");
 }
@@ -443,7 +455,7 @@ fn causes_are_kept() {
 /// via-point names.
 #[test]
 fn refused_advice_names_its_via_points() {
-    std::fs::write(dir().join("walled.txt"), "...#...\n...#...\n...#...\n").unwrap();
+    write_file(dir().join("walled.txt"), "...#...\n...#...\n...#...\n");
     let text = r#"Scenario(
     name: "walled",
     world: Maps(layout: (1, 1), maps: ["walled.txt"],
@@ -453,7 +465,7 @@ fn refused_advice_names_its_via_points() {
     expect: [("after", ReachesTarget)],
 )"#;
     let file = dir().join("no-path.ron");
-    std::fs::write(&file, text.replace(MARK, "")).unwrap();
+    write_file(&file, text.replace(MARK, ""));
     let scenario = Scenario::load(&file).unwrap();
     let Err(e) = scenario.replay() else {
         panic!("the advice is refused")
@@ -486,7 +498,7 @@ fn a_scenario_that_checks_nothing_is_refused_where_asked() {
         ),
     ] {
         let file = dir().join(name);
-        std::fs::write(&file, text.replace(MARK, "")).unwrap();
+        write_file(&file, text.replace(MARK, ""));
         let scenario = Scenario::load(&file).unwrap();
         let shown = scenario
             .require_expectations()
@@ -535,7 +547,7 @@ fn the_work_limit_is_configurable_and_located() {
     );
     // A generous limit loads.
     let file = dir().join("generous-limit.ron");
-    std::fs::write(&file, small.replace("Some(0.0001)", "Some(1.0)")).unwrap();
+    write_file(&file, small.replace("Some(0.0001)", "Some(1.0)"));
     Scenario::load(&file).unwrap();
 }
 
@@ -675,7 +687,7 @@ fn an_uploaded_scenario_cannot_name_files() {
         // The same text, read from a file, may name files.
         if name == "maps.ron" {
             let file = dir().join(name);
-            std::fs::write(&file, text.replace(MARK, "")).unwrap();
+            write_file(&file, text.replace(MARK, ""));
             Scenario::load(&file).unwrap();
         }
     }

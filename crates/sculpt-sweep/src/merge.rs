@@ -313,7 +313,12 @@ fn speed_groups(m: &Manifest, records: &[Record], episodes: usize) -> Vec<Group>
             }
         }
     }
-    // Holm across the file's tested comparisons, then the verdicts.
+    decide(&mut groups);
+    groups
+}
+
+/// Holm across the file's tested comparisons, then the verdicts.
+fn decide(groups: &mut [Group]) {
     let mut family: Vec<&mut Paired> = groups
         .iter_mut()
         .flat_map(|g| g.comparisons.iter_mut())
@@ -329,7 +334,6 @@ fn speed_groups(m: &Manifest, records: &[Record], episodes: usize) -> Vec<Group>
     for c in groups.iter_mut().flat_map(|g| g.comparisons.iter_mut()) {
         c.verdict = c.comparison.verdict();
     }
-    groups
 }
 
 fn condition(schedule: &str, runs: &BTreeMap<u64, &SpeedRecord>, failed: usize) -> Condition {
