@@ -161,33 +161,28 @@ pub(crate) fn run_keys<E: Send>(
     })
 }
 
-/// The advice of `schedule` for `s`: along the optimal route, then the
-/// steps' advice (after the scenario's own with `Append`).
-fn advice_of(s: &Scenario, r: f64, h: &ScheduleSpec) -> Result<Vec<Advice>, String> {
-    let mut advice = Vec::new();
-    if h.along_optimal_route {
-        let set = Setting::of(s, r).map_err(|e| chain(&e))?;
-        let optimal = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)
-            .map_err(|e| chain(&e))?;
-        advice.extend(sculpt_experiment::along(
-            &optimal.greedy_path(set.task.start).states,
-        ));
-    }
-    if h.edit == Edit::Append {
-        advice.extend(s.timeline().iter().filter_map(|st| match st {
-            Step::Advise(a) => Some(*a),
-            _ => None,
-        }));
-    }
-    let steps = h
-        .fragment()
-        .steps(s, &format!("schedule {:?}", h.name))
+/// Advice along the route `set` converges to with P known and no advice,
+/// one `Pair` per step.
+fn along_optimal(set: &Setting<'_>) -> Result<Vec<Advice>, String> {
+    let optimal = sculpt_learn::optimal_learner(set.graph, &set.task, set.params, &set.p)
         .map_err(|e| chain(&e))?;
-    advice.extend(steps.into_iter().filter_map(|st| match st {
-        Step::Advise(a) => Some(a),
+    Ok(sculpt_experiment::along(
+        &optimal.greedy_path(set.task.start).states,
+    ))
+}
+
+/// The schedule's steps resolved against `s`'s world.
+fn schedule_steps(s: &Scenario, h: &ScheduleSpec) -> Result<Vec<Step>, String> {
+    h.fragment()
+        .steps(s, &format!("schedule {:?}", h.name))
+        .map_err(|e| chain(&e))
+}
+
+fn advice_in(steps: &[Step]) -> impl Iterator<Item = Advice> + '_ {
+    steps.iter().filter_map(|st| match st {
+        Step::Advise(a) => Some(*a),
         _ => None,
-    }));
-    Ok(advice)
+    })
 }
 
 fn prepare<'s>(
@@ -198,8 +193,17 @@ fn prepare<'s>(
 ) -> Result<Prepared<'s>, String> {
     match record {
         RecordKind::Speed { .. } => {
-            let advice = advice_of(s, r, h)?;
             let setting = Setting::of(s, r).map_err(|e| chain(&e))?;
+            // Along the optimal route, then (with `Append`) the scenario's
+            // own advice, then the steps'.
+            let mut advice = Vec::new();
+            if h.along_optimal_route {
+                advice.extend(along_optimal(&setting)?);
+            }
+            if h.edit == Edit::Append {
+                advice.extend(advice_in(s.timeline()));
+            }
+            advice.extend(advice_in(&schedule_steps(s, h)?));
             let reference = setting.reference_of(&advice).map_err(|e| chain(&e))?;
             let floor = setting
                 .learnt_floor(&reference.route)
@@ -215,25 +219,10 @@ fn prepare<'s>(
         RecordKind::Report => {
             let mut steps = Vec::new();
             if h.along_optimal_route {
-                steps.extend(
-                    advice_of(
-                        s,
-                        r,
-                        &ScheduleSpec {
-                            edit: Edit::Replace,
-                            steps: "[]".into(),
-                            ..h.clone()
-                        },
-                    )?
-                    .into_iter()
-                    .map(Step::Advise),
-                );
+                let setting = Setting::of(s, r).map_err(|e| chain(&e))?;
+                steps.extend(along_optimal(&setting)?.into_iter().map(Step::Advise));
             }
-            steps.extend(
-                h.fragment()
-                    .steps(s, &format!("schedule {:?}", h.name))
-                    .map_err(|e| chain(&e))?,
-            );
+            steps.extend(schedule_steps(s, h)?);
             // No steps: the scenario's own timeline, whatever the edit.
             let timeline = (!steps.is_empty()).then_some((h.edit, steps));
             Ok(Prepared::Report {
