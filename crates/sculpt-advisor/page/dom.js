@@ -46,7 +46,7 @@ export const actionEl = (to) => html('span', { class: 'action' }, ['a', html('su
 export const pairKey = (from, to) => `${from},${to}`;
 
 /** A route in words. */
-export const routeWords = (states) => states.join(' → ');
+const routeWords = (states) => states.join(' → ');
 
 /** A long route shortened in the middle (the whole goes into a title). */
 export const routeShort = (states, max = 9) => (states.length <= max ? routeWords(states)

@@ -1,6 +1,6 @@
 // The line above the map: the route in words and how it ends.
 
-import { $, html, routeShort, routeWords } from './dom.js';
+import { $, html, routeShort } from './dom.js';
 
 export function drawRouteSummary(snap) {
   const box = $('route-summary');
@@ -10,13 +10,11 @@ export function drawRouteSummary(snap) {
       html('span', { class: 'meta', text: 'add via-points, then choose a start and a target' }));
     return;
   }
-  const end = learning.route.end;
-  const endText = end.kind === 'goal' ? 'reaches the target'
-    : end.kind === 'loop' ? `loops: it comes back to ${end.at}` : 'stops at a dead end';
+  const route = learning.route;
   box.replaceChildren(
     html('span', { text: 'Route' }),
-    html('span', { class: 'states', title: routeWords(learning.route.states), text: routeShort(learning.route.states) }),
-    html('span', { class: `end ${end.kind}`, text: endText }),
+    html('span', { class: 'states', title: route.text, text: routeShort(route.states) }),
+    html('span', { class: `end ${route.end.kind}`, text: route.end_text }),
     html('span', { class: 'meta', text: `${learning.sweeps} sweeps${learning.converged ? ', converged' : ', not converged'}` +
       (learning.executions ? `, ${learning.executions} executions` : '') }),
   );

@@ -1,7 +1,7 @@
 // The timeline: every step with the route after it, the undone ones, and
 // Undo and Redo (buttons, Ctrl/Cmd+Z, Ctrl+Shift+Z or Ctrl+Y).
 
-import { $, actionEl, html, routeShort, routeWords, typing } from './dom.js';
+import { $, actionEl, html, routeShort, typing } from './dom.js';
 import { state } from './state.js';
 
 export function drawTimelineButtons(timeline) {
@@ -25,8 +25,9 @@ function stepItem(step, cls) {
   return html('li', { class: cls }, [
     html('span', { class: 'label', text: step.label }),
     html('span', { class: 'words' }, describeAction(step.action)),
-    step.route ? html('span', { class: 'route', title: routeWords(step.route.states), text: `→ ${routeShort(step.route.states)}` +
-      (step.route.end.kind === 'loop' ? ` (loops back to ${step.route.end.at})` : '') }) : null,
+    // A loop's end is worth saying in the list; the sentence is the server's.
+    step.route ? html('span', { class: 'route', title: step.route.text, text: `→ ${routeShort(step.route.states)}` +
+      (step.route.end.kind === 'loop' ? ` (${step.route.end_text})` : '') }) : null,
   ]);
 }
 

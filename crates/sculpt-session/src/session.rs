@@ -684,8 +684,8 @@ impl<'s> Session<'s> {
             })
             .collect();
         LearningView {
-            route: route_view(self.scenario, phase),
-            previous_route: self.previous_route.clone(),
+            route: route_view(self.scenario, phase).into(),
+            previous_route: self.previous_route.clone().map(RouteView::from),
             sweeps: phase.sweeps,
             converged: phase.converged,
             executions: phase.executions,
@@ -742,7 +742,7 @@ impl<'s> Session<'s> {
         let step_view = |c: &Checkpoint<'s>| StepView {
             label: c.label.clone(),
             action: self.action_view(&c.action, &c.steps),
-            route: Some(c.route.clone()),
+            route: Some(c.route.clone().into()),
         };
         TimelineView {
             steps: self.steps.iter().map(step_view).collect(),

@@ -154,10 +154,10 @@ pub enum TargetView {
 #[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
 pub struct LearningView {
     /// The greedy route from the start.
-    pub route: Route,
+    pub route: RouteView,
     /// The route before the last change, drawn faint (`None` at the first
     /// revision).
-    pub previous_route: Option<Route>,
+    pub previous_route: Option<RouteView>,
     /// Sweeps run so far.
     pub sweeps: usize,
     /// Whether the last convergence run met the tolerance.
@@ -217,6 +217,40 @@ pub struct PairView {
     pub upper: f64,
 }
 
+/// A greedy route ([`sculpt_scenario::Route`], flattened: `states` and the
+/// typed `end`) and its sentences, rendered by the scenario layer's
+/// `Display` (the one place the English is made), so that a front end
+/// shows them without wording route ends itself.
+#[derive(Clone, Debug, PartialEq, Serialize, JsonSchema)]
+pub struct RouteView {
+    /// The via-points visited and how the route ends.
+    #[serde(flatten)]
+    pub route: Route,
+    /// The whole route in words: `start → hall-w (loops back to start)`.
+    pub text: String,
+    /// How it ends, in words: `reaches the target`, `loops back to start`
+    /// or `stops at a dead end`.
+    pub end_text: String,
+}
+
+impl From<Route> for RouteView {
+    fn from(route: Route) -> RouteView {
+        RouteView {
+            text: route.to_string(),
+            end_text: route.end.to_string(),
+            route,
+        }
+    }
+}
+
+/// A route view reads as the route it shows (`view.states`, `view.end`).
+impl std::ops::Deref for RouteView {
+    type Target = Route;
+    fn deref(&self) -> &Route {
+        &self.route
+    }
+}
+
 /// A recommendation held at its bound: the typed cause
 /// ([`sculpt_scenario::Neutralised`], flattened) and its sentence, rendered
 /// by the scenario layer's `Display` (the one place the English is made).
@@ -265,7 +299,7 @@ pub struct StepView {
     /// What it did.
     pub action: ActionView,
     /// The greedy route after it (`None` while there is no task).
-    pub route: Option<Route>,
+    pub route: Option<RouteView>,
 }
 
 /// What a timeline step did.

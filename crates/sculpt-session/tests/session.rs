@@ -23,7 +23,7 @@ fn learning(s: &Session<'_>) -> LearningView {
 }
 
 fn route(s: &Session<'_>) -> Vec<String> {
-    learning(s).route.states
+    learning(s).route.route.states
 }
 
 const A: [&str; 4] = ["start", "hall-n", "hall-e", "target"];
@@ -76,6 +76,41 @@ fn the_papers_advice_gives_b_then_c_and_undo_brings_b_back() {
     s.redo().unwrap();
     assert_eq!(route(&s), C);
     assert_eq!(s.revision(), 4);
+}
+
+/// The snapshot says how a route ends in the scenario layer's words, so a
+/// front end shows the server's sentence (the page never words an end).
+#[test]
+fn routes_carry_their_sentences_from_the_one_renderer() {
+    let naive = bundled("naive-loop");
+    let mut s = open(&naive);
+    let a = learning(&s).route;
+    assert_eq!(a.end_text, "reaches the target");
+    assert_eq!(
+        a.text,
+        "start → hall-n → hall-e → target (reaches the target)"
+    );
+    s.advise(&pair("start", "west-office")).unwrap();
+    s.advise(&pair("hall-w", "start")).unwrap();
+    let looped = learning(&s);
+    let at = RouteEnd::Loop { at: "start".into() };
+    assert_eq!(looped.route.end, at);
+    assert_eq!(looped.route.end_text, "loops back to start");
+    assert_eq!(looped.route.end_text, at.to_string());
+    assert_eq!(looped.route.text, looped.route.route.to_string());
+    let before = looped.previous_route.unwrap();
+    assert_eq!(before.end_text, before.end.to_string());
+    // The same sentences on the timeline, and flattened beside the typed
+    // fields in the JSON the advisor sends.
+    let snap = s.snapshot(false);
+    let last = snap.timeline.steps.last().unwrap().route.clone().unwrap();
+    assert_eq!(last.end_text, "loops back to start");
+    let json = serde_json::to_value(&snap).unwrap();
+    let route = &json["learning"]["route"];
+    assert_eq!(route["end"]["kind"], "loop");
+    assert_eq!(route["end"]["at"], "start");
+    assert_eq!(route["end_text"], "loops back to start");
+    assert_eq!(route["states"][0], "start");
 }
 
 #[test]
