@@ -125,6 +125,25 @@ xflags::xflags! {
             /// Port to listen on (default 8765; 0 picks a free one).
             optional --port port: u16
         }
+        /// Measure sculpt beside its peers (scipy, pyamg, numpy) in one run, as a table.
+        ///
+        /// Runs the criterion workloads H1, H2, Q1, W1, W2 (xtask/benches/
+        /// compare.rs), each in its own process; installs the pinned peers
+        /// (xtask/peers/requirements.txt) into target/bench-venv and runs
+        /// them on the same inputs; runs the browser test for A1 when
+        /// Chromium is installed. Prints the table with ratios and goals and
+        /// writes target/bench-compare/table.md. Without Python the table
+        /// has sculpt's side alone and says why. Not a pass/fail check:
+        /// exit status 0 whatever the ratios, 2 if a benchmark fails to run.
+        cmd bench-compare {
+            /// A smoke run: criterion's --quick, 3 peer runs, W2 on a
+            /// 2000×2000 map (not figures).
+            optional --quick
+            /// Leave out the peers (sculpt's side alone).
+            optional --no-peers
+            /// Leave out the browser test (A1).
+            optional --no-browser
+        }
         /// Print the list of commands, or one command's arguments and options.
         cmd help {
             /// The command to describe; without it, the list of commands.
@@ -353,6 +372,7 @@ mod tests {
                 "merge",
                 "path",
                 "advise",
+                "bench-compare",
                 "help"
             ]
         );

@@ -11,6 +11,7 @@
 //! shows that command only (see `flags.rs`, the grammar it comes from).
 
 mod advise;
+mod bench_compare;
 mod check;
 mod figures;
 mod flags;
@@ -114,6 +115,7 @@ fn main() -> ExitCode {
         flags::XtaskCmd::Advise(cmd) => cmd.run(),
         flags::XtaskCmd::Sweep(cmd) => cmd.run(),
         flags::XtaskCmd::Merge(cmd) => cmd.run(),
+        flags::XtaskCmd::BenchCompare(cmd) => cmd.run(),
         flags::XtaskCmd::Help(cmd) => help(cmd.command.as_deref()),
     };
     match result {

@@ -126,7 +126,22 @@ impl Latencies {
         ));
     }
 
+    /// Prints every latency, writes them to
+    /// `target/advisor-latency/WORLD.json` (read by `cargo xtask
+    /// bench-compare`, row A1), then holds each to `limit`.
     fn check(&self, world: &str, limit: f64) {
+        let rows: Vec<serde_json::Value> = self
+            .0
+            .iter()
+            .map(|(what, ms, request, draw)| {
+                serde_json::json!({"gesture": what, "latency_ms": ms, "request_ms": request, "draw_ms": draw})
+            })
+            .collect();
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/advisor-latency");
+        let file = dir.join(format!("{}.json", world.replace(' ', "-")));
+        std::fs::create_dir_all(&dir)
+            .and_then(|()| std::fs::write(&file, serde_json::to_string_pretty(&rows).unwrap()))
+            .unwrap_or_else(|e| panic!("write {}: {e}", file.display()));
         for (what, ms, request, draw) in &self.0 {
             say(&format!(
                 "latency {world}: {what}: {ms:.1} ms (limit {limit} ms; the page's redraw took {draw:.1} ms; the fetch's answer came after {request:.1} ms, the event stream's snapshot may come first)"

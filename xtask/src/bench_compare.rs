@@ -1,0 +1,454 @@
+//! `cargo xtask bench-compare`: sculpt's workloads beside the peers a user
+//! would otherwise pick, in one run, as one table (docs/performance.md).
+//!
+//! The sculpt side is criterion (`xtask/benches/compare.rs`), each workload
+//! in a process of its own so that its peak memory is its own; the peers
+//! (`xtask/peers/peers.py`: scipy, pyamg, numpy, pinned in
+//! `xtask/peers/requirements.txt`) run in a venv under `target/` on the
+//! inputs the sculpt side wrote. Absolute times are comparable only within
+//! one run; the ratios are the figures. Without Python the table has
+//! sculpt's side alone, and says why.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{Context, anyhow};
+use serde_json::Value;
+
+use crate::{Failure, flags, say};
+
+/// A workload of the table: its id, what it is, the goal in words.
+struct Workload {
+    id: &'static str,
+    what: &'static str,
+    goal: Goal,
+}
+
+/// What a workload must reach.
+#[derive(Clone, Copy)]
+enum Goal {
+    /// The peer's median over sculpt's, at least this.
+    Ratio(f64),
+    /// sculpt's median at most this many seconds, and its peak memory at
+    /// most this many bytes (if given).
+    Within { seconds: f64, bytes: Option<f64> },
+}
+
+const WORKLOADS: [Workload; 5] = [
+    Workload {
+        id: "H1",
+        what: "50×50 map: analysis, factorization, 10 goal fields (peer: scipy splu + 10 solves)",
+        goal: Goal::Ratio(10.0),
+    },
+    Workload {
+        id: "H2",
+        what: "1000×1000 free map, one field, componentwise accurate (peer: pyamg Ruge–Stüben to 1e-10)",
+        goal: Goal::Ratio(3.0),
+    },
+    Workload {
+        id: "Q1",
+        what: "one synchronous sweep, 10⁶ states × 4 actions (peer: numpy, vectorised)",
+        goal: Goal::Ratio(10.0),
+    },
+    Workload {
+        id: "W1",
+        what: "warehouse-shaped 1006×1674 map to a world, automatic linkage",
+        goal: Goal::Within {
+            seconds: 0.3,
+            bytes: None,
+        },
+    },
+    Workload {
+        id: "W2",
+        what: "5000×5000 rooms map to a world, automatic linkage",
+        goal: Goal::Within {
+            seconds: 5.0,
+            bytes: Some(2e9),
+        },
+    },
+];
+
+/// A1's goal: click to drawn frame, in milliseconds.
+const A1_GOAL_MS: f64 = 16.0;
+
+impl flags::BenchCompare {
+    pub(crate) fn run(self) -> Result<(), Failure> {
+        let root = workspace_root();
+        let dir = root.join("target/bench-compare");
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("create {}", dir.display()))
+            .map_err(Failure::input)?;
+        let _ = std::fs::remove_file(dir.join("sculpt-side.json"));
+        let _ = std::fs::remove_file(dir.join("peers.json"));
+        say!("bench-compare: building the benchmark (cargo bench -p xtask --bench compare)");
+        cargo_bench(&root, &dir, None, self.quick, true).map_err(Failure::input)?;
+        for w in &WORKLOADS {
+            say!("bench-compare: {} — {}", w.id, w.what);
+            cargo_bench(&root, &dir, Some(w.id), self.quick, false).map_err(Failure::input)?;
+        }
+        let peers = if self.no_peers {
+            Err("not run (--no-peers)".to_string())
+        } else {
+            run_peers(&root, &dir, self.quick)
+        };
+        let a1 = if self.no_browser {
+            Err("not run (--no-browser)".to_string())
+        } else {
+            run_browser(&root)
+        };
+        let side = read_json(&dir.join("sculpt-side.json")).map_err(Failure::input)?;
+        let table = table(&dir, &side, &peers, &a1, self.quick);
+        say!("\n{table}");
+        std::fs::write(dir.join("table.md"), &table)
+            .with_context(|| format!("write {}", dir.join("table.md").display()))
+            .map_err(Failure::input)?;
+        say!("written: {}", dir.join("table.md").display());
+        Ok(())
+    }
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_path_buf()
+}
+
+/// `cargo bench -p xtask --bench compare`, for one workload (or, with
+/// `build_only`, only compiling it, its output shown).
+fn cargo_bench(
+    root: &Path,
+    dir: &Path,
+    only: Option<&str>,
+    quick: bool,
+    build_only: bool,
+) -> anyhow::Result<()> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root)
+        .args(["bench", "-q", "-p", "xtask", "--bench", "compare"])
+        .env("SCULPT_BENCH_DIR", dir)
+        .env("CRITERION_HOME", dir.join("criterion"));
+    if build_only {
+        cmd.arg("--no-run");
+    } else {
+        cmd.arg("--");
+        if quick {
+            cmd.arg("--quick");
+            cmd.env("SCULPT_BENCH_QUICK", "1");
+        }
+        cmd.env("SCULPT_BENCH_ONLY", only.unwrap_or_default());
+    }
+    let status = cmd.status().context("run cargo bench")?;
+    if !status.success() {
+        return Err(anyhow!(
+            "cargo bench -p xtask --bench compare failed ({status})"
+        ));
+    }
+    Ok(())
+}
+
+/// Installs the pinned peers into `target/bench-venv` (once) and runs them;
+/// `Err` says why there is no peer column.
+fn run_peers(root: &Path, dir: &Path, quick: bool) -> Result<Value, String> {
+    let python = std::env::var("SCULPT_PYTHON").unwrap_or_else(|_| "python3".into());
+    let venv = root.join("target/bench-venv");
+    let venv_python = venv.join("bin/python");
+    let requirements = root.join("xtask/peers/requirements.txt");
+    let stamp = venv.join("requirements.txt");
+    let wanted = std::fs::read_to_string(&requirements).map_err(|e| format!("{e}"))?;
+    if std::fs::read_to_string(&stamp).ok().as_deref() != Some(wanted.as_str()) {
+        say!(
+            "bench-compare: installing the peers into {} ({})",
+            venv.display(),
+            requirements.display()
+        );
+        let made = Command::new(&python)
+            .args(["-m", "venv"])
+            .arg(&venv)
+            .status()
+            .map_err(|e| {
+                format!("no Python ({python}: {e}); set SCULPT_PYTHON to a python3 with venv")
+            })?;
+        if !made.success() {
+            return Err(format!("`{python} -m venv` failed ({made})"));
+        }
+        let pip = Command::new(&venv_python)
+            .args(["-m", "pip", "install", "-q", "-r"])
+            .arg(&requirements)
+            .status()
+            .map_err(|e| format!("pip: {e}"))?;
+        if !pip.success() {
+            return Err(format!(
+                "pip install -r {} failed ({pip})",
+                requirements.display()
+            ));
+        }
+        std::fs::write(&stamp, &wanted).map_err(|e| format!("{e}"))?;
+    }
+    say!("bench-compare: the peers (xtask/peers/peers.py)");
+    let repeat = if quick { "3" } else { "10" };
+    let ran = Command::new(&venv_python)
+        .arg(root.join("xtask/peers/peers.py"))
+        .arg(dir)
+        .args(["--repeat", repeat])
+        .status()
+        .map_err(|e| format!("peers.py: {e}"))?;
+    if !ran.success() {
+        return Err(format!("peers.py failed ({ran})"));
+    }
+    read_json(&dir.join("peers.json")).map_err(|e| format!("{e:#}"))
+}
+
+/// Runs the browser test (headless Chromium) and reads the latencies it
+/// wrote; `Err` says why there are none.
+fn run_browser(root: &Path) -> Result<Value, String> {
+    let chromium = ["/usr/bin/chromium", "/usr/bin/chromedriver"];
+    if let Some(missing) = chromium.iter().find(|p| !Path::new(p).exists()) {
+        return Err(format!(
+            "not measured: {missing} is missing (Debian's chromium and chromium-driver)"
+        ));
+    }
+    let file = root.join("target/advisor-latency/paper.json");
+    let _ = std::fs::remove_file(&file);
+    say!("bench-compare: A1 — the browser test (cargo test -p sculpt-advisor --test browser)");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    // Its output (every gesture, screenshots) is shown only if it fails.
+    let out = Command::new(cargo)
+        .current_dir(root)
+        .args(["test", "-q", "-p", "sculpt-advisor", "--test", "browser"])
+        .env("CI", "true")
+        .output()
+        .map_err(|e| format!("cargo test: {e}"))?;
+    if !out.status.success() {
+        eprintln!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        return Err(format!("the browser test failed ({})", out.status));
+    }
+    read_json(&file).map_err(|e| format!("{e:#}"))
+}
+
+fn read_json(path: &Path) -> anyhow::Result<Value> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("read {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("parse {}", path.display()))
+}
+
+/// criterion's median of `compare/ID` and its 95 % interval, in seconds.
+fn criterion_median(dir: &Path, id: &str) -> Option<(f64, f64, f64)> {
+    let file = dir
+        .join("criterion/compare")
+        .join(id)
+        .join("new/estimates.json");
+    let v = read_json(&file).ok()?;
+    let m = &v["median"];
+    let ns = |x: &Value| x.as_f64().map(|n| n * 1e-9);
+    Some((
+        ns(&m["point_estimate"])?,
+        ns(&m["confidence_interval"]["lower_bound"])?,
+        ns(&m["confidence_interval"]["upper_bound"])?,
+    ))
+}
+
+/// A time in the unit that suits it.
+fn time(s: f64) -> String {
+    if s >= 1.0 {
+        format!("{s:.2} s")
+    } else if s >= 1e-3 {
+        format!("{:.2} ms", s * 1e3)
+    } else {
+        format!("{:.1} µs", s * 1e6)
+    }
+}
+
+/// The table and its notes, in Markdown.
+fn table(
+    dir: &Path,
+    side: &Value,
+    peers: &Result<Value, String>,
+    a1: &Result<Value, String>,
+    quick: bool,
+) -> String {
+    let mut rows = vec![
+        "| workload | sculpt (criterion median [95 % CI]) | peer (median [IQR] of runs) | ratio | goal | met |".to_string(),
+        "|---|---|---|---|---|---|".to_string(),
+    ];
+    let mut notes = Vec::new();
+    let peer_of = |id: &str| {
+        peers
+            .as_ref()
+            .ok()
+            .and_then(|p| p.get(id))
+            .filter(|p| p["median_s"].is_number())
+    };
+    for w in &WORKLOADS {
+        let Some(ours) = criterion_median(dir, w.id) else {
+            rows.push(format!("| {} | not measured | | | | |", w.id));
+            continue;
+        };
+        rows.push(match w.goal {
+            Goal::Ratio(goal) => ratio_row(w.id, ours, peer_of(w.id), goal),
+            Goal::Within { seconds, bytes } => within_row(w.id, ours, &side[w.id], seconds, bytes),
+        });
+        if let Some(check) = peer_of(w.id).and_then(|p| p["check"].as_str()) {
+            notes.push(format!("{} peer: {check}", w.id));
+        }
+        notes.push(format!(
+            "{}: {}; {}",
+            w.id,
+            w.what,
+            describe(w.id, &side[w.id])
+        ));
+    }
+    if let Some(ours) = criterion_median(dir, "H1 shared analysis") {
+        let row = ratio_row(
+            "H1, analysis shared (maps of one shape)",
+            ours,
+            peer_of("H1"),
+            f64::NAN,
+        );
+        rows.push(row);
+    }
+    rows.push(a1_row(a1));
+    if a1.is_ok() {
+        notes.push("A1: advice → redrawn route on the paper world, from the page's own timestamps (target/advisor-latency/paper.json)".into());
+    }
+    match peers {
+        Ok(p) => notes.push(format!("peers: {}", p["versions"])),
+        Err(why) => notes.push(format!("peers: {why}; the table has sculpt's side alone")),
+    }
+    if quick {
+        notes.push("--quick: criterion's quick mode, 3 peer runs, W2 on a 2000×2000 map: a smoke run, not figures".into());
+    }
+    notes.push(
+        "absolute times are comparable only within one run; the ratios are the figures".into(),
+    );
+    let notes: Vec<String> = notes.into_iter().map(|n| format!("- {n}")).collect();
+    format!("{}\n\n{}\n", rows.join("\n"), notes.join("\n"))
+}
+
+/// A criterion median with its interval.
+fn interval((m, lo, hi): (f64, f64, f64)) -> String {
+    format!("{} [{}–{}]", time(m), time(lo), time(hi))
+}
+
+/// A row against a peer: the peer's median over sculpt's, against `goal`
+/// (NaN: no goal, for information).
+fn ratio_row(id: &str, ours: (f64, f64, f64), peer: Option<&Value>, goal: f64) -> String {
+    let goal_text = if goal.is_nan() {
+        "—".to_string()
+    } else {
+        format!("≥ {goal}×")
+    };
+    let Some(p) = peer else {
+        return format!("| {id} | {} | — | — | {goal_text} | — |", interval(ours));
+    };
+    let secs = |k: &str| p[k].as_f64().unwrap_or(f64::NAN);
+    let ratio = secs("median_s") / ours.0;
+    let theirs = format!(
+        "{} [{}–{}], {} runs",
+        time(secs("median_s")),
+        time(secs("q1_s")),
+        time(secs("q3_s")),
+        p["runs"]
+    );
+    let met = match () {
+        _ if goal.is_nan() => "—",
+        _ if ratio >= goal => "yes",
+        _ => "no",
+    };
+    format!(
+        "| {id} | {} | {theirs} | {ratio:.1}× | {goal_text} | {met} |",
+        interval(ours)
+    )
+}
+
+/// A row held to a time (and memory) of its own.
+fn within_row(
+    id: &str,
+    ours: (f64, f64, f64),
+    side: &Value,
+    seconds: f64,
+    bytes: Option<f64>,
+) -> String {
+    let peak = side["peak_resident_bytes"].as_f64();
+    let memory = peak
+        .map(|b| format!(", peak {:.0} MB", b / 1e6))
+        .unwrap_or_default();
+    let met_mem = match (bytes, peak) {
+        (Some(limit), Some(b)) => b <= limit,
+        (Some(_), None) => false,
+        (None, _) => true,
+    };
+    let goal = match bytes {
+        Some(b) => format!("≤ {seconds} s, ≤ {:.0} GB", b / 1e9),
+        None => format!("≤ {seconds} s"),
+    };
+    let met = if ours.0 <= seconds && met_mem {
+        "yes"
+    } else {
+        "no"
+    };
+    format!(
+        "| {id} | {}{memory} | — | — | {goal} | {met} |",
+        interval(ours)
+    )
+}
+
+/// A1's row, from the browser test's latencies of the two advice drags.
+fn a1_row(a1: &Result<Value, String>) -> String {
+    let rows = match a1 {
+        Ok(rows) => rows,
+        Err(why) => return format!("| A1 | {why} | — | — | ≤ {A1_GOAL_MS} ms | — |"),
+    };
+    let advice: Vec<f64> = rows
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter(|r| r["gesture"].as_str().is_some_and(|g| g.contains("advice")))
+        .filter_map(|r| r["latency_ms"].as_f64())
+        .collect();
+    let worst = advice.iter().copied().fold(0.0, f64::max);
+    let list: Vec<String> = advice.iter().map(|ms| format!("{ms:.1} ms")).collect();
+    let met = if !advice.is_empty() && worst <= A1_GOAL_MS {
+        "yes"
+    } else {
+        "no"
+    };
+    format!(
+        "| A1 | advice 1, 2: {} (headless Chromium, one run) | — | — | ≤ {A1_GOAL_MS} ms | {met} |",
+        list.join(", ")
+    )
+}
+
+/// The side measurements of a workload, in words.
+fn describe(id: &str, v: &Value) -> String {
+    match id {
+        "H1" => format!(
+            "{} cells, {} factor entries, componentwise residual {:.1e}",
+            v["cells"],
+            v["factor_entries"],
+            v["componentwise_residual"].as_f64().unwrap_or(f64::NAN)
+        ),
+        "H2" => format!(
+            "componentwise residual {:.1e}, smallest ψ {:.1e}",
+            v["componentwise_residual"].as_f64().unwrap_or(f64::NAN),
+            v["smallest_psi"].as_f64().unwrap_or(f64::NAN)
+        ),
+        "Q1" => format!(
+            "{} states, {} pairs, learner tables {:.1} MB",
+            v["states"],
+            v["pairs"],
+            v["table_bytes"].as_f64().unwrap_or(f64::NAN) / 1e6
+        ),
+        _ => format!(
+            "{} ({} maps, {} via-points, {} controllers)",
+            v["label"].as_str().unwrap_or(""),
+            v["maps"],
+            v["via_points"],
+            v["controllers"]
+        ),
+    }
+}
