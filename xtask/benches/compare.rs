@@ -162,6 +162,19 @@ fn h1(c: &mut Criterion) {
             black_box(s.fields(black_box(&goals)).unwrap())
         })
     });
+    // The breakdown: analysis alone, numeric factorization alone, and the
+    // 10 fields from a factorization made before timing.
+    group.bench_function("H1 analysis", |b| {
+        b.iter(|| black_box(GridSymbolic::new(50, 50).unwrap()))
+    });
+    group.bench_function("H1 factorization", |b| {
+        b.iter(|| {
+            DirectSolver::with_symbolic(Arc::clone(&symbolic), black_box(&g), Par::Seq).unwrap()
+        })
+    });
+    group.bench_function("H1 fields", |b| {
+        b.iter(|| black_box(solver.fields(black_box(&goals)).unwrap()))
+    });
     group.finish();
 }
 
@@ -250,6 +263,34 @@ fn q1(c: &mut Criterion) {
         .measurement_time(Duration::from_secs(6));
     group.bench_function("Q1", |b| {
         b.iter(|| black_box(learner.sweep(black_box(&p)).unwrap()))
+    });
+    // The floor: the same bytes streamed without the random gather (read
+    // p, the targets and Q, write Q, read and write w), in the same
+    // parallel chunks; what a sweep costs beyond it is the gather.
+    let mut q = learner.q_values().to_vec();
+    let mut w = vec![0.0f64; n];
+    group.bench_function("Q1 streaming floor", |b| {
+        b.iter(|| {
+            use rayon::prelude::*;
+            let (pv, tv) = (p.as_slice(), targets);
+            q.par_chunks_mut(4 * 4096)
+                .zip(w.par_chunks_mut(4096))
+                .enumerate()
+                .for_each(|(i, (qc, wc))| {
+                    let base = i * 4 * 4096;
+                    for (j, wj) in wc.iter_mut().enumerate() {
+                        let mut best = f64::NEG_INFINITY;
+                        for k in 4 * j..4 * j + 4 {
+                            let t = tv[base + k] as f64 * 1e-300;
+                            let new = pv[base + k] * (qc[k] + t);
+                            qc[k] = new;
+                            best = best.max(new);
+                        }
+                        *wj = 0.9 * best + *wj * 1e-300;
+                    }
+                });
+            black_box(&q);
+        })
     });
     group.finish();
 }

@@ -312,6 +312,7 @@ fn table(
         rows.push(row);
     }
     rows.push(a1_row(a1));
+    notes.extend(breakdown(dir));
     if a1.is_ok() {
         notes.push("A1: advice → redrawn route on the paper world, from the page's own timestamps (target/advisor-latency/paper.json)".into());
     }
@@ -327,6 +328,36 @@ fn table(
     );
     let notes: Vec<String> = notes.into_iter().map(|n| format!("- {n}")).collect();
     format!("{}\n\n{}\n", rows.join("\n"), notes.join("\n"))
+}
+
+/// Where H1's and Q1's time goes, from their breakdown benchmarks.
+fn breakdown(dir: &Path) -> Vec<String> {
+    let m = |id: &str| criterion_median(dir, id).map(|(m, _, _)| m);
+    let mut out = Vec::new();
+    if let (Some(a), Some(f), Some(s), Some(all)) = (
+        m("H1 analysis"),
+        m("H1 factorization"),
+        m("H1 fields"),
+        m("H1"),
+    ) {
+        out.push(format!(
+            "H1 breakdown: symbolic analysis {}, numeric factorization {}, 10 fields {} (sum {} against {} in one)",
+            time(a),
+            time(f),
+            time(s),
+            time(a + f + s),
+            time(all)
+        ));
+    }
+    if let (Some(floor), Some(q1)) = (m("Q1 streaming floor"), m("Q1")) {
+        out.push(format!(
+            "Q1 breakdown: streaming the sweep's bytes without the random gather takes {} ({:.0} % of the sweep); the rest, {}, is the gather of w at random successors",
+            time(floor),
+            100.0 * floor / q1,
+            time((q1 - floor).max(0.0))
+        ));
+    }
+    out
 }
 
 /// A criterion median with its interval.
@@ -450,5 +481,114 @@ fn describe(id: &str, v: &Value) -> String {
             v["via_points"],
             v["controllers"]
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    /// A criterion result of `id` with median `ms` (interval ±10 %).
+    fn estimate(dir: &Path, id: &str, ms: f64) {
+        let d = dir.join("criterion/compare").join(id).join("new");
+        std::fs::create_dir_all(&d).unwrap();
+        let ns = ms * 1e6;
+        let v = json!({"median": {"point_estimate": ns,
+            "confidence_interval": {"lower_bound": 0.9 * ns, "upper_bound": 1.1 * ns}}});
+        std::fs::write(d.join("estimates.json"), v.to_string()).unwrap();
+    }
+
+    fn peer(ms: f64) -> Value {
+        json!({"median_s": ms * 1e-3, "q1_s": ms * 0.9e-3, "q3_s": ms * 1.1e-3, "runs": 7, "check": "checked"})
+    }
+
+    #[test]
+    fn the_table_divides_the_peers_median_by_sculpts_and_holds_it_to_the_goal() {
+        let dir = std::env::temp_dir().join(format!("sculpt-bench-table-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        estimate(&dir, "H1", 0.5);
+        estimate(&dir, "H2", 1000.0);
+        estimate(&dir, "Q1", 10.0);
+        estimate(&dir, "W1", 301.0);
+        estimate(&dir, "W2", 4000.0);
+        estimate(&dir, "H1 analysis", 0.1);
+        estimate(&dir, "H1 factorization", 0.2);
+        estimate(&dir, "H1 fields", 0.25);
+        estimate(&dir, "Q1 streaming floor", 6.0);
+        let side = json!({
+            "W1": {"peak_resident_bytes": 1e8, "label": "w", "maps": 1, "via_points": 2, "controllers": 3},
+            "W2": {"peak_resident_bytes": 2.1e9, "label": "r", "maps": 1, "via_points": 2, "controllers": 3},
+        });
+        // H1: 5 ms / 0.5 ms = 10×, just at its goal; H2: 2.9 s / 1 s
+        // below 3×; Q1 120 ms / 10 ms = 12×.
+        let peers =
+            Ok(json!({"H1": peer(5.0), "H2": peer(2900.0), "Q1": peer(120.0), "versions": {}}));
+        let a1 = Ok(
+            json!([{"gesture": "drag a → b (advice 1)", "latency_ms": 15.0},
+                            {"gesture": "Undo button", "latency_ms": 99.0},
+                            {"gesture": "drag b → c (advice 2)", "latency_ms": 16.5}]),
+        );
+        let t = table(&dir, &side, &peers, &a1, false);
+        let row = |id: &str| {
+            t.lines()
+                .find(|l| l.starts_with(&format!("| {id} |")))
+                .unwrap_or_else(|| panic!("no row {id} in\n{t}"))
+                .to_string()
+        };
+        assert!(
+            row("H1").ends_with("| 10.0× | ≥ 10× | yes |"),
+            "{}",
+            row("H1")
+        );
+        assert!(
+            row("H1").contains("500.0 µs [450.0 µs–550.0 µs]"),
+            "{}",
+            row("H1")
+        );
+        assert!(row("H2").ends_with("| 2.9× | ≥ 3× | no |"), "{}", row("H2"));
+        assert!(
+            row("Q1").ends_with("| 12.0× | ≥ 10× | yes |"),
+            "{}",
+            row("Q1")
+        );
+        // W1 is 1 ms over its 0.3 s; W2 is in time but over 2 GB.
+        assert!(row("W1").ends_with("| ≤ 0.3 s | no |"), "{}", row("W1"));
+        assert!(
+            row("W2").contains("peak 2100 MB") && row("W2").ends_with("| no |"),
+            "{}",
+            row("W2")
+        );
+        // A1 takes the advice gestures only: 16.5 ms is over one frame.
+        assert!(
+            row("A1").contains("15.0 ms, 16.5 ms") && row("A1").ends_with("| no |"),
+            "{}",
+            row("A1")
+        );
+        assert!(
+            t.contains(
+                "symbolic analysis 100.0 µs, numeric factorization 200.0 µs, 10 fields 250.0 µs"
+            ),
+            "{t}"
+        );
+        assert!(t.contains("takes 6.00 ms (60 % of the sweep)"), "{t}");
+        // Without peers: sculpt's side alone, and why.
+        let alone = table(
+            &dir,
+            &side,
+            &Err("no Python".into()),
+            &Err("no chromium".into()),
+            false,
+        );
+        assert!(
+            alone.contains("| H1 | 500.0 µs [450.0 µs–550.0 µs] | — | — | ≥ 10× | — |"),
+            "{alone}"
+        );
+        assert!(
+            alone.contains("peers: no Python; the table has sculpt's side alone"),
+            "{alone}"
+        );
+        assert!(alone.contains("| A1 | no chromium |"), "{alone}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
