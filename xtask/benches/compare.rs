@@ -125,6 +125,32 @@ fn ten_goals(g: &Grid) -> Vec<Cell> {
     (0..10).map(|k| cells[k * cells.len() / 10]).collect()
 }
 
+/// The machine's dense rate on one core, in flops per second: faer's
+/// 256×256 matrix product (`Par::Seq`), best of 20, the same kernels the
+/// supernodal factorization calls on its (much smaller) blocks.
+fn dense_rate() -> f64 {
+    use sculpt_harmonic::faer::{Accum, Mat, linalg::matmul::matmul};
+    let n = 256;
+    let a = Mat::<f64>::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 * 0.1);
+    let mut c = Mat::<f64>::zeros(n, n);
+    let best = (0..20)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            matmul(
+                c.as_mut(),
+                Accum::Replace,
+                a.as_ref(),
+                a.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            black_box(&c);
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min);
+    2.0 * (n * n * n) as f64 / best
+}
+
 fn h1(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/worlds/paper/map-0.txt");
     let text = fs::read_to_string(&path).expect("the paper world's map-0");
@@ -145,6 +171,8 @@ fn h1(c: &mut Criterion) {
             "cells": g.len(),
             "goals": goals.iter().map(|c| [c.row, c.col]).collect::<Vec<_>>(),
             "factor_entries": symbolic.factor_len(),
+            "factor_flops": symbolic.factor_flops(),
+            "dense_flops_per_s": dense_rate(),
             "componentwise_residual": worst,
         }),
     );

@@ -312,7 +312,7 @@ fn table(
         rows.push(row);
     }
     rows.push(a1_row(a1));
-    notes.extend(breakdown(dir));
+    notes.extend(breakdown(dir, side));
     if a1.is_ok() {
         notes.push("A1: advice → redrawn route on the paper world, from the page's own timestamps (target/advisor-latency/paper.json)".into());
     }
@@ -331,7 +331,7 @@ fn table(
 }
 
 /// Where H1's and Q1's time goes, from their breakdown benchmarks.
-fn breakdown(dir: &Path) -> Vec<String> {
+fn breakdown(dir: &Path, side: &Value) -> Vec<String> {
     let m = |id: &str| criterion_median(dir, id).map(|(m, _, _)| m);
     let mut out = Vec::new();
     if let (Some(a), Some(f), Some(s), Some(all)) = (
@@ -347,6 +347,16 @@ fn breakdown(dir: &Path) -> Vec<String> {
             time(s),
             time(a + f + s),
             time(all)
+        ));
+        let flops = side["H1"]["factor_flops"].as_f64().unwrap_or(f64::NAN);
+        let dense = side["H1"]["dense_flops_per_s"].as_f64().unwrap_or(f64::NAN);
+        out.push(format!(
+            "H1 factorization: {:.2} Mflop in {} is {:.2} Gflop/s, {:.0} % of this core's dense rate ({:.1} Gflop/s, a 256×256 product)",
+            flops / 1e6,
+            time(f),
+            flops / f / 1e9,
+            100.0 * flops / f / dense,
+            dense / 1e9
         ));
     }
     if let (Some(floor), Some(q1)) = (m("Q1 streaming floor"), m("Q1")) {
