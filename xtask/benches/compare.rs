@@ -21,6 +21,8 @@
 //! separated) runs only those. Every timed result is checked once
 //! before timing, so a fast wrong answer cannot pass.
 
+#[path = "../../crates/sculpt-harmonic/tests/common/mod.rs"]
+mod common;
 #[path = "../../crates/sculpt-learn/benches/common/random_graph.rs"]
 mod random_graph;
 
@@ -100,31 +102,6 @@ fn reset_peak() -> bool {
     fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 
-/// The free cell of the largest component nearest the middle of `g`.
-fn central_free_cell(g: &Grid) -> Cell {
-    let comps = g.components();
-    let largest = (0..comps.count())
-        .map(|i| sculpt_grid::ComponentId(i as u32))
-        .max_by_key(|&id| comps.size(id))
-        .expect("a free cell");
-    let (cr, cc) = (g.rows() as isize / 2, g.cols() as isize / 2);
-    g.free_cells()
-        .filter(|&c| comps.of(c) == Some(largest))
-        .min_by_key(|c| (c.row as isize - cr).abs() + (c.col as isize - cc).abs())
-        .expect("a free cell")
-}
-
-/// 10 goals spread evenly over the free cells of `g`'s largest component.
-fn ten_goals(g: &Grid) -> Vec<Cell> {
-    let centre = central_free_cell(g);
-    let comps = g.components();
-    let cells: Vec<Cell> = g
-        .free_cells()
-        .filter(|&c| comps.connected(c, centre))
-        .collect();
-    (0..10).map(|k| cells[k * cells.len() / 10]).collect()
-}
-
 /// The machine's dense rate on one core, in flops per second: faer's
 /// 256×256 matrix product (`Par::Seq`), best of 20, the same kernels the
 /// supernodal factorization calls on its (much smaller) blocks.
@@ -155,7 +132,7 @@ fn h1(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/worlds/paper/map-0.txt");
     let text = fs::read_to_string(&path).expect("the paper world's map-0");
     let g = Grid::parse_text(&text).unwrap();
-    let goals = ten_goals(&g);
+    let goals = common::ten_goals(&g);
     fs::write(out_dir().join("inputs/h1-map.txt"), &text).unwrap();
     let solver = DirectSolver::new(&g).unwrap();
     let fields = solver.fields(&goals).unwrap();
@@ -209,7 +186,7 @@ fn h1(c: &mut Criterion) {
 fn h2(c: &mut Criterion) {
     let n = 1000;
     let g = Grid::new(n, n);
-    let goal = central_free_cell(&g);
+    let goal = common::central_free_cell(&g);
     let field = DirectSolver::new(&g)
         .unwrap()
         .field_of_set(&[goal])

@@ -19,24 +19,13 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use sculpt_grid::{Cell, Grid};
+use sculpt_grid::Grid;
 use sculpt_harmonic::faer::Par;
 use sculpt_harmonic::{DirectSolver, GridSymbolic, SorParams, SorSolver};
 
-/// 10 goals spread over the free cells of `g`'s largest component.
-fn ten_goals(g: &Grid) -> Vec<Cell> {
-    let centre = common::central_free_cell(g);
-    let comps = g.components();
-    let cells: Vec<Cell> = g
-        .free_cells()
-        .filter(|&c| comps.connected(c, centre))
-        .collect();
-    (0..10).map(|k| cells[k * cells.len() / 10]).collect()
-}
-
 fn map50(c: &mut Criterion) {
     let g = common::rectangles(50, 50, 12, 9, 8);
-    let goals = ten_goals(&g);
+    let goals = common::ten_goals(&g);
     let symbolic = Arc::new(GridSymbolic::new(50, 50).unwrap());
     // Check once: every field is accurate.
     let s = DirectSolver::with_symbolic(Arc::clone(&symbolic), &g, Par::Seq).unwrap();

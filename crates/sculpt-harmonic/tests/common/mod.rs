@@ -132,3 +132,16 @@ pub fn central_free_cell(g: &Grid) -> Cell {
         .min_by_key(|c| (c.row as isize - cr).abs() + (c.col as isize - cc).abs())
         .expect("a free cell")
 }
+
+/// 10 goals spread evenly over the free cells of `g`'s largest component
+/// (the benchmarks' goals: sculpt-harmonic's and `cargo xtask
+/// bench-compare`'s H1).
+pub fn ten_goals(g: &Grid) -> Vec<Cell> {
+    let centre = central_free_cell(g);
+    let comps = g.components();
+    let cells: Vec<Cell> = g
+        .free_cells()
+        .filter(|&c| comps.connected(c, centre))
+        .collect();
+    (0..10).map(|k| cells[k * cells.len() / 10]).collect()
+}
