@@ -438,21 +438,30 @@ fn within_row(
     )
 }
 
-/// A1's row, from the browser test's latencies of the two advice drags.
+/// A1's row, from the browser test's latencies of the two advice drags,
+/// with the page's redraw's share of each.
 fn a1_row(a1: &Result<Value, String>) -> String {
     let rows = match a1 {
         Ok(rows) => rows,
         Err(why) => return format!("| A1 | {why} | — | — | ≤ {A1_GOAL_MS} ms | — |"),
     };
-    let advice: Vec<f64> = rows
+    let advice: Vec<(f64, f64)> = rows
         .as_array()
         .into_iter()
         .flatten()
         .filter(|r| r["gesture"].as_str().is_some_and(|g| g.contains("advice")))
-        .filter_map(|r| r["latency_ms"].as_f64())
+        .filter_map(|r| {
+            Some((
+                r["latency_ms"].as_f64()?,
+                r["draw_ms"].as_f64().unwrap_or(f64::NAN),
+            ))
+        })
         .collect();
-    let worst = advice.iter().copied().fold(0.0, f64::max);
-    let list: Vec<String> = advice.iter().map(|ms| format!("{ms:.1} ms")).collect();
+    let worst = advice.iter().map(|a| a.0).fold(0.0, f64::max);
+    let list: Vec<String> = advice
+        .iter()
+        .map(|(ms, draw)| format!("{ms:.1} ms (redraw {draw:.1})"))
+        .collect();
     let met = if !advice.is_empty() && worst <= A1_GOAL_MS {
         "yes"
     } else {
@@ -535,7 +544,7 @@ mod tests {
         let peers =
             Ok(json!({"H1": peer(5.0), "H2": peer(2900.0), "Q1": peer(120.0), "versions": {}}));
         let a1 = Ok(
-            json!([{"gesture": "drag a → b (advice 1)", "latency_ms": 15.0},
+            json!([{"gesture": "drag a → b (advice 1)", "latency_ms": 15.0, "draw_ms": 4.0},
                             {"gesture": "Undo button", "latency_ms": 99.0},
                             {"gesture": "drag b → c (advice 2)", "latency_ms": 16.5}]),
         );
