@@ -580,7 +580,8 @@ mod tests {
         );
         // A1 takes the advice gestures only: 16.5 ms is over one frame.
         assert!(
-            row("A1").contains("15.0 ms, 16.5 ms") && row("A1").ends_with("| no |"),
+            row("A1").contains("15.0 ms (redraw 4.0), 16.5 ms (redraw NaN)")
+                && row("A1").ends_with("| no |"),
             "{}",
             row("A1")
         );
