@@ -68,6 +68,9 @@ const WORKLOADS: [Workload; 5] = [
     },
 ];
 
+/// Where the browser test writes the paper world's latencies.
+const LATENCY_FILE: &str = "target/advisor-latency/paper.json";
+
 /// A1's goal: click to drawn frame, in milliseconds.
 const A1_GOAL_MS: f64 = 16.0;
 
@@ -92,7 +95,10 @@ impl flags::BenchCompare {
             run_peers(&root, &dir, self.quick)
         };
         let a1 = if self.no_browser {
-            Err("not run (--no-browser)".to_string())
+            // The latencies of the browser test's last run, if there is one.
+            read_json(&root.join(LATENCY_FILE)).map_err(|_| {
+                format!("not run (--no-browser), and no {LATENCY_FILE} from an earlier run")
+            })
         } else {
             run_browser(&root)
         };
@@ -209,7 +215,7 @@ fn run_browser(root: &Path) -> Result<Value, String> {
             "not measured: {missing} is missing (Debian's chromium and chromium-driver)"
         ));
     }
-    let file = root.join("target/advisor-latency/paper.json");
+    let file = root.join(LATENCY_FILE);
     let _ = std::fs::remove_file(&file);
     say!("bench-compare: A1 — the browser test (cargo test -p sculpt-advisor --test browser)");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());

@@ -141,7 +141,8 @@ xflags::xflags! {
             optional --quick
             /// Leave out the peers (sculpt's side alone).
             optional --no-peers
-            /// Leave out the browser test (A1).
+            /// Do not run the browser test: A1 is read from its last run
+            /// (target/advisor-latency/paper.json), if there is one.
             optional --no-browser
         }
         /// Print the list of commands, or one command's arguments and options.
