@@ -347,7 +347,7 @@ fn a_closed_pipe_ends_quietly() {
 }
 
 /// The commands of the grammar, in the order the help lists them.
-const COMMANDS: [&str; 9] = [
+const COMMANDS: [&str; 10] = [
     "potential",
     "run",
     "check",
@@ -356,6 +356,7 @@ const COMMANDS: [&str; 9] = [
     "merge",
     "path",
     "advise",
+    "bench-compare",
     "help",
 ];
 
