@@ -677,3 +677,159 @@ fn a_value_of_exactly_the_threshold_is_not_a_value() {
     let replay = s.replay().unwrap();
     assert!(replay.passed(), "{:?}", replay.verdicts);
 }
+
+/// Every default of the format (`docs/scenarios.md`), read back from a
+/// scenario that leaves them all out: the sensing radius 12, maps of
+/// 50 × 50 cells, a final reward of 1, γ = 0.9, α_v = 0.1, tolerance
+/// 1e-10, 100 000 sweeps, synchronous sweeps, P known and deterministic,
+/// seed 0; and, for P learnt, the prior (1, 1), ε = 0.2, 50 steps an
+/// episode and 1 sweep a step.
+#[test]
+fn defaults_of_the_format() {
+    let rows: Vec<String> = (0..60)
+        .map(|_| format!("\"{}\"", ".".repeat(120)))
+        .collect();
+    let text = |learning: &str| {
+        format!(
+            "Scenario(\n    name: \"defaults\",\n    description: \"every default\",\n    world: Grid(rows: [{}],\n        via_points: [(\"a\", 0, 0), (\"b\", 59, 119)]),\n    task: Task(start: \"a\", target: ViaPoint(\"b\")),\n    timeline: [Converge(\"done\")],\n    {learning}\n)",
+            rows.join(", ")
+        )
+    };
+    let s = Scenario::parse_uploaded(&text(""), "defaults.ron").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.name(), "defaults");
+    assert_eq!(s.description(), "every default");
+    assert_eq!(s.world().config().sensing_radius, 12.0);
+    let tiling = s.world().tiling();
+    assert_eq!((tiling.map_rows(), tiling.map_cols()), (50, 50));
+    assert_eq!(tiling.len(), 2 * 3, "60 × 120 cells in maps of 50 × 50");
+    assert_eq!(s.task().final_reward, 1.0);
+    let p = s.params();
+    assert_eq!(
+        (p.gamma, p.alpha_v, p.tolerance, p.max_sweeps),
+        (0.9, 0.1, 1e-10, 100_000)
+    );
+    assert_eq!(p.update, sculpt_learn::Update::Synchronous);
+    assert_eq!(
+        s.probabilities(),
+        &sculpt_scenario::ProbabilitySource::Known
+    );
+    assert_eq!(s.execution(), &sculpt_topo::ExecutionModel::Deterministic);
+    assert_eq!(s.seed(), 0);
+
+    // An empty `Learning(...)` takes the same defaults field by field.
+    let empty = Scenario::parse_uploaded(&text("learning: Learning(),"), "empty.ron")
+        .unwrap_or_else(|e| panic!("{e}"));
+    let q = empty.params();
+    assert_eq!(
+        (q.gamma, q.alpha_v, q.tolerance, q.max_sweeps, q.update),
+        (0.9, 0.1, 1e-10, 100_000, sculpt_learn::Update::Synchronous)
+    );
+    assert_eq!(
+        empty.probabilities(),
+        &sculpt_scenario::ProbabilitySource::Known
+    );
+
+    let learnt = Scenario::parse_uploaded(
+        &text("learning: Learning(probabilities: Learnt(model: Deterministic), seed: 5),"),
+        "learnt.ron",
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(learnt.seed(), 5);
+    let sculpt_scenario::ProbabilitySource::Learnt { prior, explore } = learnt.probabilities()
+    else {
+        panic!("learnt: {:?}", learnt.probabilities());
+    };
+    assert_eq!(*prior, (1.0, 1.0));
+    assert_eq!(
+        (explore.epsilon, explore.max_steps, explore.sweeps_per_step),
+        (0.2, 50, 1)
+    );
+}
+
+/// A bundled scenario's own seed and its file, normalised.
+#[test]
+fn a_loaded_scenario_keeps_its_seed_and_its_file() {
+    let s = load("learnt-p.ron");
+    assert_eq!(s.seed(), 7);
+    assert_eq!(s.path(), root().join("scenarios/learnt-p.ron"));
+}
+
+/// A plain value where an optional one is expected is refused with the
+/// hint to write `Some(...)`.
+#[test]
+fn a_missing_some_is_refused_with_its_hint() {
+    let text = "Scenario(\n    name: \"o\",\n    world: Grid(rows: [\"..\"], map_size: (1, 2), via_points: [(\"a\", 0, 0), (\"b\", 0, 1)],\n        max_memory_gb: 1.0),\n    task: Task(start: \"a\", target: ViaPoint(\"b\")),\n)";
+    let e = Scenario::parse_uploaded(text, "o.ron").unwrap_err();
+    let shown = e.to_string();
+    // ron stops before the value, so the place is the world that holds it.
+    assert_eq!(
+        shown,
+        "o.ron:3:12: world: Expected option (hint: an optional value is written Some(...) or None)"
+    );
+}
+
+const MARK: char = '‸';
+
+/// The `NAME:LINE:COLUMN: ` an uploaded scenario's error starts with must
+/// be the marker's place (1-based, columns in characters).
+fn assert_located(name: &str, text: &str, message: &str) {
+    let offset = text.find(MARK).expect("a marker");
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().unwrap().chars().count() + 1;
+    let e = Scenario::parse_uploaded(&text.replace(MARK, ""), name)
+        .err()
+        .unwrap_or_else(|| panic!("{name} should not load"));
+    assert_eq!(
+        e.to_string(),
+        format!("{name}:{line}:{column}: {message}"),
+        "{name}"
+    );
+}
+
+/// Comments (line, nested block), an attribute, strings with escapes and
+/// brackets, raw strings, numbers with signs, exponents, underscores and
+/// hex digits, and a raw identifier: none of them is taken for a place,
+/// and the bad γ is found at its value.
+#[test]
+fn places_are_found_past_comments_strings_and_numbers() {
+    let text = r####"#![enable(implicit_some)]
+// a line comment: learning: Learning(gamma: ( [ {
+/* a block /* nested learning: ) */ still a comment ] gamma: 2 */
+Scenario(
+    name: "a \"quoted\" name with ( [ { : and gamma: 0, and a \\",
+    description: r##"a raw "#string"# with ( and ] and gamma: 1"##,
+    world: Grid(rows: ["..", ".."], map_size: (2, 2), via_points: [("a", 0, 0), ("b", 1, 1)]),
+    task: Task(start: "a", target: ViaPoint("b"), avoid: [("b", -1.5e-3)], final_reward: 1_0.0e+0),
+    learning: Learning(max_sweeps: 0x1F, r#gamma: ‸1.5),
+)"####;
+    assert_located(
+        "places.ron",
+        text,
+        "invalid parameter gamma = 1.5: a number strictly between 0 and 1",
+    );
+}
+
+/// Columns count characters, not bytes: a bad value after non-ASCII text
+/// on its line.
+#[test]
+fn columns_count_characters() {
+    let text = "Scenario(name: \"é\", description: \"ĉu ĝi ŝanĝiĝas?\", world: Grid(rows: [\"..\"], map_size: (1, 2), via_points: [(\"a\", 0, 0), (\"b\", 0, 1)]),\n    task: Task(start: \"a\", target: ViaPoint(\"b\")), learning: Learning(gamma: ‸-0.5))";
+    assert_located(
+        "columns.ron",
+        text,
+        "invalid parameter gamma = -0.5: a number strictly between 0 and 1",
+    );
+}
+
+/// A value of the wrong range deep in a list of tuples is named by its
+/// path and located at its start (the sign), not where the parser stopped.
+#[test]
+fn a_value_in_a_tuple_in_a_list_is_named_by_its_path() {
+    let text = "Scenario(\n    name: \"deep\",\n    world: Grid(rows: [\"..\"], map_size: (1, 2),\n        via_points: [(\"a\", 0, 0), (\"b\", ‸-1, 1)]),\n    task: Task(start: \"a\", target: ViaPoint(\"b\")),\n)";
+    assert_located(
+        "deep.ron",
+        text,
+        "world.via_points[1].1: Integer is out of bounds (hint: counts and cells are whole numbers from 0 up)",
+    );
+}
