@@ -413,7 +413,9 @@ fn serve_until_ctrl_c_serves_until_sigint() {
     let server = support::server();
     let addr = server.addr();
     let serving = std::thread::spawn(move || server.serve_until_ctrl_c());
-    std::thread::sleep(Duration::from_millis(500));
+    // The thread must have installed its handler before the signal comes
+    // (tokio's, process-wide); on a loaded 2-core machine, give it time.
+    std::thread::sleep(Duration::from_millis(1500));
     assert!(!serving.is_finished(), "it serves until Ctrl-C");
     let client = Client {
         addr,
@@ -446,7 +448,9 @@ fn a_request_in_flight_finishes_when_the_server_stops() {
         let map = vec![".".repeat(800); 800].join("\n");
         let body = serde_json::json!({"map_text": map, "name": "lab"}).to_string();
         let opening = std::thread::spawn(move || client.post_json("/api/sessions", &body));
-        std::thread::sleep(Duration::from_millis(100));
+        // Long enough for the request to be accepted on a loaded machine,
+        // short enough for the opening to be still running.
+        std::thread::sleep(Duration::from_millis(150));
         if how == "shutdown" {
             server.shutdown();
         } else {
