@@ -45,7 +45,7 @@
 //! let mut session = Session::open(&scenario, Opening::Fresh, &SessionLimits::default())?;
 //! let pair = |f: &str, t: &str| Recommendation::Pair { state: f.into(), action: t.into() };
 //! session.advise(&pair("start", "west-office"))?;
-//! let route = |s: &Session<'_>| s.snapshot(false).learning.unwrap().route.states;
+//! let route = |s: &Session<'_>| s.snapshot(false).learning.unwrap().route.states.clone();
 //! assert_eq!(route(&session), ["start", "west-office", "hall-w", "hall-s", "target"]);
 //! session.advise(&pair("hall-w", "start"))?;
 //! assert_eq!(route(&session), ["start", "west-office", "hall-n", "hall-e", "target"]);
