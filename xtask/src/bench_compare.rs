@@ -9,7 +9,7 @@
 //! one run; the ratios are the figures. Without Python the table has
 //! sculpt's side alone, and says why.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use anyhow::{Context, anyhow};
@@ -76,7 +76,7 @@ const A1_GOAL_MS: f64 = 16.0;
 
 impl flags::BenchCompare {
     pub(crate) fn run(self) -> Result<(), Failure> {
-        let root = workspace_root();
+        let root = crate::check::project_root();
         let dir = root.join("target/bench-compare");
         std::fs::create_dir_all(&dir)
             .with_context(|| format!("create {}", dir.display()))
@@ -111,13 +111,6 @@ impl flags::BenchCompare {
         say!("written: {}", dir.join("table.md").display());
         Ok(())
     }
-}
-
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("xtask lives in the workspace")
-        .to_path_buf()
 }
 
 /// `cargo bench -p xtask --bench compare`, for one workload (or, with
