@@ -83,7 +83,7 @@ impl flags::BenchCompare {
             .map_err(Failure::input)?;
         let _ = std::fs::remove_file(dir.join("sculpt-side.json"));
         let _ = std::fs::remove_file(dir.join("peers.json"));
-        say!("bench-compare: building the benchmark (cargo bench -p xtask --bench compare)");
+        say!("bench-compare: building the benchmark (cargo bench --workspace --bench compare)");
         cargo_bench(&root, &dir, None, self.quick, true).map_err(Failure::input)?;
         for w in &WORKLOADS {
             say!("bench-compare: {} — {}", w.id, w.what);
@@ -113,8 +113,11 @@ impl flags::BenchCompare {
     }
 }
 
-/// `cargo bench -p xtask --bench compare`, for one workload (or, with
-/// `build_only`, only compiling it, its output shown).
+/// `cargo bench --workspace --bench compare`, for one workload (or, with
+/// `build_only`, only compiling it, its output shown). `--workspace`, not
+/// `-p xtask`: the features of the dependencies are then unified as in
+/// `cargo bench --workspace`, so a workspace that has built its benches
+/// (CI's "benches compile" step) does not build faer and the rest again.
 fn cargo_bench(
     root: &Path,
     dir: &Path,
@@ -125,7 +128,7 @@ fn cargo_bench(
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root)
-        .args(["bench", "-q", "-p", "xtask", "--bench", "compare"])
+        .args(["bench", "-q", "--workspace", "--bench", "compare"])
         .env("SCULPT_BENCH_DIR", dir)
         .env("CRITERION_HOME", dir.join("criterion"));
     if build_only {
@@ -141,7 +144,7 @@ fn cargo_bench(
     let status = cmd.status().context("run cargo bench")?;
     if !status.success() {
         return Err(anyhow!(
-            "cargo bench -p xtask --bench compare failed ({status})"
+            "cargo bench --workspace --bench compare failed ({status})"
         ));
     }
     Ok(())
