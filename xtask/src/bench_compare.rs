@@ -315,8 +315,9 @@ fn table(
     }
     rows.push(a1_row(a1));
     notes.extend(breakdown(dir, side));
-    if a1.is_ok() {
+    if let Ok(rows) = a1 {
         notes.push("A1: advice → redrawn route on the paper world, from the page's own timestamps (target/advisor-latency/paper.json)".into());
+        notes.extend(a1_splits(rows));
     }
     match peers {
         Ok(p) => notes.push(format!("peers: {}", p["versions"])),
@@ -475,6 +476,38 @@ fn a1_row(a1: &Result<Value, String>) -> String {
     )
 }
 
+/// Where each advice gesture's latency went, as the page split it
+/// (`split` in the browser test's rows; none for rows without it).
+fn a1_splits(rows: &Value) -> Vec<String> {
+    let ms = |v: &Value, k: &str| v[k].as_f64().map_or("?".to_string(), |x| format!("{x:.1}"));
+    rows.as_array()
+        .into_iter()
+        .flatten()
+        .filter(|r| r["gesture"].as_str().is_some_and(|g| g.contains("advice")))
+        .filter(|r| r["split"].is_object())
+        .map(|r| {
+            let s = &r["split"];
+            format!(
+                "A1 split, {}: gesture to request {} ms, server {} ms, the server's answer to its headers on the page {} ms, \
+                 gesture to the snapshot on the page {} ms (from the {}), parse {} ms, wait {} ms, redraw {} ms",
+                r["gesture"].as_str().unwrap_or("?"),
+                ms(s, "send"),
+                ms(s, "server"),
+                ms(s, "answer"),
+                ms(s, "arrive"),
+                match s["source"].as_str() {
+                    Some("event") => "event stream",
+                    Some("response") => "response",
+                    _ => "?",
+                },
+                ms(s, "parse"),
+                ms(s, "wait"),
+                ms(s, "draw"),
+            )
+        })
+        .collect()
+}
+
 /// The side measurements of a workload, in words.
 fn describe(id: &str, v: &Value) -> String {
     match id {
@@ -546,7 +579,9 @@ mod tests {
         let peers =
             Ok(json!({"H1": peer(5.0), "H2": peer(2900.0), "Q1": peer(120.0), "versions": {}}));
         let a1 = Ok(
-            json!([{"gesture": "drag a → b (advice 1)", "latency_ms": 15.0, "draw_ms": 4.0},
+            json!([{"gesture": "drag a → b (advice 1)", "latency_ms": 15.0, "draw_ms": 4.0,
+                    "split": {"source": "event", "send": 1.0, "server": 0.5, "answer": 9.0,
+                              "arrive": 10.5, "parse": 0.25, "wait": 0.0, "draw": 4.0}},
                             {"gesture": "Undo button", "latency_ms": 99.0},
                             {"gesture": "drag b → c (advice 2)", "latency_ms": 16.5}]),
         );
@@ -586,6 +621,15 @@ mod tests {
                 && row("A1").ends_with("| no |"),
             "{}",
             row("A1")
+        );
+        // The split of the one gesture that has one, in its words.
+        assert!(
+            t.contains(
+                "A1 split, drag a → b (advice 1): gesture to request 1.0 ms, server 0.5 ms, \
+                 the server's answer to its headers on the page 9.0 ms, gesture to the snapshot \
+                 on the page 10.5 ms (from the event stream), parse 0.2 ms, wait 0.0 ms, redraw 4.0 ms"
+            ) && t.matches("A1 split").count() == 1,
+            "{t}"
         );
         assert!(
             t.contains(

@@ -13,6 +13,18 @@ export class ApiError extends Error {
 
 /** One request. A string body is sent as text (RON), anything else as JSON. */
 export async function api(method, path, body) {
+  return (await timedApi(method, path, body)).data;
+}
+
+/**
+ * [`api`], with where its time went: `{data, timing}`, `timing` holding the
+ * page's timestamps (`performance.now()`) when the answer's headers came
+ * (`headersAt`), when its body had come (`bodyAt`) and when it was parsed
+ * (`parsedAt`), the server's own time for it in milliseconds
+ * (`serverMs`, from its `Server-Timing` header; null without one) and when
+ * the server sent it, on the page's clock (`sentAt`; null without one).
+ */
+export async function timedApi(method, path, body) {
   const init = { method, headers: {} };
   if (typeof body === 'string') {
     init.body = body;
@@ -28,22 +40,46 @@ export async function api(method, path, body) {
     throw new ApiError(0, { error: { code: 'network', message: 'the advisor server cannot be reached',
       hint: 'is sculpt-advisor still running?' } });
   }
+  const headersAt = performance.now();
   const text = await response.text();
+  const bodyAt = performance.now();
   let data = null;
   try { data = text ? JSON.parse(text) : null; } catch (_) { data = null; }
+  const parsedAt = performance.now();
   if (!response.ok) throw new ApiError(response.status, data);
-  return data;
+  return { data, timing: { headersAt, bodyAt, parsedAt, serverMs: serverMs(response.headers), sentAt: sentAt(response.headers) } };
+}
+
+/** The duration of the `Server-Timing` header's first metric, in ms (null without one). */
+function serverMs(headers) {
+  const m = /dur=([0-9.]+)/.exec(headers.get('server-timing') || '');
+  return m ? Number(m[1]) : null;
 }
 
 /**
- * Listens to a session's events: `on.snapshot(snap)`, `on.progress(p)`
- * with the parsed data, `on.open()` and `on.error()`. Returns the
- * EventSource (close it to stop).
+ * When the server sent its answer (`Server-Timing`'s `sent;desc="MS"`, ms
+ * since the Unix epoch), on the page's clock (`performance.now()`); null
+ * without one. Meaningful when the server runs on the page's machine.
+ */
+function sentAt(headers) {
+  const m = /sent;desc="([0-9.]+)"/.exec(headers.get('server-timing') || '');
+  return m ? Number(m[1]) - performance.timeOrigin : null;
+}
+
+/**
+ * Listens to a session's events: `on.snapshot(snap, arrival)` (`arrival`:
+ * the page's timestamps when the event came, `at`, and when it was parsed,
+ * `parsedAt`), `on.progress(p)` with the parsed data, `on.open()` and
+ * `on.error()`. Returns the EventSource (close it to stop).
  */
 export function listen(path, on) {
   const events = new EventSource(path);
   const parse = (e) => { try { return JSON.parse(e.data); } catch (_) { return null; } };
-  events.addEventListener('snapshot', (e) => { const snap = parse(e); if (snap) on.snapshot(snap); });
+  events.addEventListener('snapshot', (e) => {
+    const at = performance.now();
+    const snap = parse(e);
+    if (snap) on.snapshot(snap, { at, parsedAt: performance.now() });
+  });
   events.addEventListener('progress', (e) => { const p = parse(e); if (p) on.progress(p); });
   events.onopen = () => on.open();
   events.onerror = () => on.error();

@@ -83,7 +83,7 @@ async function openSession(id, snapshot) {
 /** Other tools may drive the same session: redraw on every newer revision. */
 function subscribe() {
   state.events = listen(sessionPath('/events'), {
-    snapshot: (snap) => enqueue(snap, 'event').catch(showError),
+    snapshot: (snap, arrival) => enqueue(snap, 'event', arrival).catch(showError),
     progress: (p) => {
       showProgress(p.done, p.of);
       if (p.route && state.world) drawExploringRoute(p.route);

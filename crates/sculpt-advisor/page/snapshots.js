@@ -13,18 +13,22 @@ import { drawCurves } from './curves.js';
 import { drawExplore } from './explore.js';
 import { drawDraft } from './drafts.js';
 
-/** Applies a snapshot after those already queued; resolves once drawn. */
-export function enqueue(snapshot, source) {
+/**
+ * Applies a snapshot after those already queued; resolves once drawn.
+ * `arrival` (`{at, parsedAt}`, page timestamps) is when it came and was
+ * parsed, kept with the redraw in `state.drawn` for the latency's split.
+ */
+export function enqueue(snapshot, source, arrival) {
   // A snapshot of the session shown when it was queued: one still queued
   // from a session the page has left is dropped.
   const id = state.id;
-  const run = state.queue.then(() => (state.id === id ? applySnapshot(snapshot, source) : false));
+  const run = state.queue.then(() => (state.id === id ? applySnapshot(snapshot, source, arrival) : false));
   state.queue = run.catch(() => {});
   return run;
 }
 
 /** Draws a snapshot newer than the one shown; refetches the world when it changed. */
-async function applySnapshot(snapshot, source) {
+async function applySnapshot(snapshot, source, arrival) {
   if (snapshot.revision <= state.revision) return false;
   let snap = snapshot;
   if (snap.world_revision !== state.worldRevision) {
@@ -40,7 +44,7 @@ async function applySnapshot(snapshot, source) {
   state.numbers = null;
   const begun = performance.now();
   drawSnapshot(state.snapshot);
-  state.drawn = { revision: snap.revision, at: performance.now() };
+  state.drawn = { revision: snap.revision, at: performance.now(), begun, source, arrival: arrival || null };
   document.body.dataset.lastDrawMs = (state.drawn.at - begun).toFixed(1);
   document.body.dataset.revision = String(snap.revision);
   document.body.dataset.source = source;

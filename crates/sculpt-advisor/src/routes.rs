@@ -258,10 +258,31 @@ fn json_response(status: StatusCode, json: String) -> Response {
     response
 }
 
-/// Sends a command to a session and turns its answer into a response.
+/// Sends a command to a session and turns its answer into a response. A
+/// snapshot's response says in a `Server-Timing` header (`session;dur=MS`)
+/// how long the server took for it, from the request's arrival at the
+/// handler to the serialised snapshot: the wait for the session, the command
+/// (advice, re-convergence) and the snapshot; and (`sent;desc="MS"`) when
+/// the answer left, in ms since the Unix epoch. The page splits its latency
+/// with them.
 async fn command(shared: &Shared, id: &str, op: Op, world: bool) -> Result<Response, ApiError> {
+    let started = std::time::Instant::now();
     match shared.command(id, op, world).await? {
-        Output::Snapshot(json) => Ok(json_response(StatusCode::OK, json)),
+        Output::Snapshot(json) => {
+            let ms = started.elapsed().as_secs_f64() * 1e3;
+            // When the answer left, in ms since the Unix epoch: a page on
+            // the same machine sets it against its own clock
+            // (`performance.timeOrigin`) for the transfer's part.
+            let sent = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0.0, |d| d.as_secs_f64() * 1e3);
+            let mut response = json_response(StatusCode::OK, json);
+            let timing = format!("session;dur={ms:.3}, sent;desc=\"{sent:.3}\"");
+            if let Ok(value) = HeaderValue::from_str(&timing) {
+                response.headers_mut().insert("server-timing", value);
+            }
+            Ok(response)
+        }
         Output::Ron { name, text } => {
             let disposition = format!("attachment; filename=\"{}.ron\"", file_name(&name));
             let mut response = (

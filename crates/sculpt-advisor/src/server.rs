@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
+use axum::serve::ListenerExt;
 use sculpt_session::Opening;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use tokio::runtime::Runtime;
@@ -220,6 +221,14 @@ impl Server {
         let shared = Arc::new(Shared::new(&config, addr));
         let app = routes::router(shared.clone());
         let (stop, stopped) = oneshot::channel::<()>();
+        // TCP_NODELAY on every connection: without it a reply written in
+        // more than one segment waits for the client's delayed ACK (Nagle's
+        // algorithm), up to 40 ms on Linux, on every command.
+        let listener = listener.tap_io(|tcp| {
+            if let Err(e) = tcp.set_nodelay(true) {
+                eprintln!("sculpt-advisor: cannot set TCP_NODELAY: {e}");
+            }
+        });
         let served = runtime.spawn(async move {
             let serve = axum::serve(listener, app).with_graceful_shutdown(async {
                 drop(stopped.await);

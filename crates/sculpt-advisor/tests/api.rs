@@ -686,3 +686,50 @@ fn uploaded_worlds_are_held_to_the_servers_ceiling() {
     );
     assert_eq!(opened.status, 201, "{}", opened.text());
 }
+
+/// A command's snapshot says how long the server took for it and when it
+/// left (`Server-Timing`), for the page's split of its latency; the first
+/// figure is the server's time, so it lies within the request's own.
+#[test]
+fn a_commands_snapshot_carries_its_server_timing() {
+    let server = support::server();
+    let client = Client::new(&server);
+    let (id, _) = client.open_bundled("paper");
+    let before = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_secs_f64()
+        * 1e3;
+    let asked = std::time::Instant::now();
+    let b = client.advise(&id, "start", "west-office");
+    let took = asked.elapsed().as_secs_f64() * 1e3;
+    assert_eq!(b.status, 200, "{}", b.text());
+    let timing = b.header("server-timing").expect("a Server-Timing header");
+    let number = |prefix: &str| -> f64 {
+        let rest = &timing[timing
+            .find(prefix)
+            .unwrap_or_else(|| panic!("{prefix} in {timing}"))
+            + prefix.len()..];
+        let end = rest
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(rest.len());
+        rest[..end]
+            .parse()
+            .unwrap_or_else(|e| panic!("{timing}: {e}"))
+    };
+    assert!(timing.starts_with("session;dur="), "{timing}");
+    let dur = number("session;dur=");
+    assert!(
+        dur > 0.0 && dur <= took,
+        "server {dur} ms, request {took} ms: {timing}"
+    );
+    let sent = number("sent;desc=\"");
+    assert!(
+        sent >= before - 1.0 && sent <= before + took + 1.0,
+        "sent at {sent}, asked at {before}, took {took} ms: {timing}"
+    );
+    // An error carries none: there is no snapshot to time.
+    let refused = client.advise(&id, "start", "nowhere");
+    assert_eq!(refused.status, 422, "{}", refused.text());
+    assert_eq!(refused.header("server-timing"), None);
+}

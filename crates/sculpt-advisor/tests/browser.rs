@@ -67,6 +67,9 @@ struct Drawn {
     request_ms: Option<f64>,
     /// Of which the page's redraw.
     draw_ms: Option<f64>,
+    /// Where the latency went, as the page recorded it (`lastSplit`:
+    /// `source`, `arrive`, `parse`, `wait`, `draw`, `server`, `body`).
+    split: serde_json::Value,
 }
 
 /// Waits until `#route` shows `states` (any when `None`) at a revision after
@@ -88,7 +91,8 @@ fn wait_route(
          if ({latency} && b.latencyRevision !== r.dataset.revision) return null;
          return {{ revision: Number(r.dataset.revision), latency: b.lastLatencyMs ? Number(b.lastLatencyMs) : null,
                   request: b.lastRequestMs ? Number(b.lastRequestMs) : null,
-                  draw: b.lastDrawMs ? Number(b.lastDrawMs) : null }};"
+                  draw: b.lastDrawMs ? Number(b.lastDrawMs) : null,
+                  split: b.lastSplit ? JSON.parse(b.lastSplit) : null }};"
     );
     let what = format!("route {} after revision {after}", states.unwrap_or("(any)"));
     let v = browser
@@ -99,6 +103,11 @@ fn wait_route(
         latency_ms: v["latency"].as_f64().filter(|_| latency),
         request_ms: v["request"].as_f64().filter(|_| latency),
         draw_ms: v["draw"].as_f64().filter(|_| latency),
+        split: if latency {
+            v["split"].clone()
+        } else {
+            serde_json::Value::Null
+        },
     }
 }
 
@@ -111,7 +120,7 @@ fn circle(browser: &Browser, name: &str) -> webdriver::Element {
 
 /// Records one gesture's latency, printed at the end: the whole, the
 /// request's part and the page's redraw.
-struct Latencies(Vec<(String, f64, f64, f64)>);
+struct Latencies(Vec<(String, f64, f64, f64, serde_json::Value)>);
 
 impl Latencies {
     fn record(&mut self, what: &str, drawn: &Drawn) {
@@ -123,6 +132,7 @@ impl Latencies {
             ms,
             drawn.request_ms.unwrap_or(f64::NAN),
             drawn.draw_ms.unwrap_or(f64::NAN),
+            drawn.split.clone(),
         ));
     }
 
@@ -133,8 +143,8 @@ impl Latencies {
         let rows: Vec<serde_json::Value> = self
             .0
             .iter()
-            .map(|(what, ms, request, draw)| {
-                serde_json::json!({"gesture": what, "latency_ms": ms, "request_ms": request, "draw_ms": draw})
+            .map(|(what, ms, request, draw, split)| {
+                serde_json::json!({"gesture": what, "latency_ms": ms, "request_ms": request, "draw_ms": draw, "split": split})
             })
             .collect();
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/advisor-latency");
@@ -142,12 +152,12 @@ impl Latencies {
         std::fs::create_dir_all(&dir)
             .and_then(|()| std::fs::write(&file, serde_json::to_string_pretty(&rows).unwrap()))
             .unwrap_or_else(|e| panic!("write {}: {e}", file.display()));
-        for (what, ms, request, draw) in &self.0 {
+        for (what, ms, request, draw, split) in &self.0 {
             say(&format!(
-                "latency {world}: {what}: {ms:.1} ms (limit {limit} ms; the page's redraw took {draw:.1} ms; the fetch's answer came after {request:.1} ms, the event stream's snapshot may come first)"
+                "latency {world}: {what}: {ms:.1} ms (limit {limit} ms; the page's redraw took {draw:.1} ms; the fetch's answer came after {request:.1} ms, the event stream's snapshot may come first; split {split})"
             ));
         }
-        for (what, ms, _, _) in &self.0 {
+        for (what, ms, ..) in &self.0 {
             assert!(
                 *ms <= limit,
                 "{world}: {what} took {ms:.1} ms from the pointer event to the redraw (limit {limit} ms)"
