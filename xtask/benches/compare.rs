@@ -297,6 +297,19 @@ fn q1(c: &mut Criterion) {
             black_box(&q);
         })
     });
+    // The gather alone: the 4 × 10⁶ reads of w at the pairs' successors
+    // (random), and nothing else, in the same parallel chunks.
+    let w_old = vec![0.5f64; n];
+    group.bench_function("Q1 gather floor", |b| {
+        b.iter(|| {
+            use rayon::prelude::*;
+            let sum: f64 = targets
+                .par_chunks(4 * 4096)
+                .map(|tc| tc.iter().map(|&t| w_old[t as usize]).sum::<f64>())
+                .sum();
+            black_box(sum)
+        })
+    });
     group.finish();
 }
 

@@ -370,6 +370,13 @@ fn breakdown(dir: &Path, side: &Value) -> Vec<String> {
             time((q1 - floor).max(0.0))
         ));
     }
+    if let (Some(gather), Some(q1)) = (m("Q1 gather floor"), m("Q1")) {
+        out.push(format!(
+            "Q1 gather: the random reads of w alone (one per pair, nothing else) take {} ({:.0} % of the sweep)",
+            time(gather),
+            100.0 * gather / q1,
+        ));
+    }
     out
 }
 
@@ -570,6 +577,7 @@ mod tests {
         estimate(&dir, "H1 factorization", 0.2);
         estimate(&dir, "H1 fields", 0.25);
         estimate(&dir, "Q1 streaming floor", 6.0);
+        estimate(&dir, "Q1 gather floor", 5.0);
         let side = json!({
             "W1": {"peak_resident_bytes": 1e8, "label": "w", "maps": 1, "via_points": 2, "controllers": 3},
             "W2": {"peak_resident_bytes": 2.1e9, "label": "r", "maps": 1, "via_points": 2, "controllers": 3},
@@ -638,6 +646,10 @@ mod tests {
             "{t}"
         );
         assert!(t.contains("takes 6.00 ms (60 % of the sweep)"), "{t}");
+        assert!(
+            t.contains("(one per pair, nothing else) take 5.00 ms (50 % of the sweep)"),
+            "{t}"
+        );
         // Without peers: sculpt's side alone, and why.
         let alone = table(
             &dir,

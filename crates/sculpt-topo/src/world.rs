@@ -350,9 +350,10 @@ impl World {
             })?,
         );
         let map_ids: Vec<MapId> = tiling.map_ids().collect();
+        let near = via_points_near(&tiling, via_specs);
         let built: Vec<(Domain, Vec<Edge>)> = map_ids
             .par_iter()
-            .map(|&map| build_domain(&tiling, &grid, map, via_specs, &symbolic))
+            .map(|&map| build_domain(&tiling, &grid, map, via_specs, &near[map.get()], &symbolic))
             .collect::<Result<_, _>>()?;
 
         // Membership, and the best controller per pair over shared maps.
@@ -754,11 +755,34 @@ fn domain_grid(tiling: &Tiling, grid: &Grid, map: MapId) -> (Cell, Grid) {
     (origin, domain)
 }
 
+/// Per map, the via-points (indices into `via_points`, ascending) whose cell
+/// is in the map or in the one-cell ring around it: the only ones that can
+/// be in its domain. Each via-point is near at most 9 maps, so this is
+/// `O(via-points)`, where asking every map about every via-point would be
+/// `O(maps × via-points)` (4 × 10⁸ on a 5000×5000 world).
+fn via_points_near(tiling: &Tiling, via_points: &[PointSpec]) -> Vec<Vec<u32>> {
+    let (h, w) = (tiling.map_rows(), tiling.map_cols());
+    let mut near = vec![Vec::new(); tiling.len()];
+    for (k, p) in via_points.iter().enumerate() {
+        let rows = p.cell.row.saturating_sub(1) / h..=(p.cell.row + 1) / h;
+        for mr in rows {
+            let cols = p.cell.col.saturating_sub(1) / w..=(p.cell.col + 1) / w;
+            for mc in cols {
+                if let Some(map) = tiling.map_id(mr, mc) {
+                    near[map.get()].push(k as u32);
+                }
+            }
+        }
+    }
+    near
+}
+
 fn build_domain(
     tiling: &Tiling,
     grid: &Grid,
     map: MapId,
     via_points: &[PointSpec],
+    near: &[u32],
     symbolic: &Arc<GridSymbolic>,
 ) -> Result<(Domain, Vec<Edge>), TopoError> {
     let (origin, dgrid) = domain_grid(tiling, grid, map);
@@ -770,9 +794,10 @@ fn build_domain(
         fields: Vec::new(),
     };
     let mut locals = Vec::new();
-    for (k, p) in via_points.iter().enumerate() {
+    for &k in near {
+        let p = &via_points[k as usize];
         if let Some(local) = domain.to_local(p.cell).filter(|&l| domain.grid.is_free(l)) {
-            domain.members.push(ViaPointId(k as u32));
+            domain.members.push(ViaPointId(k));
             locals.push(local);
         }
     }
@@ -921,6 +946,45 @@ pub fn auto_linkage_avoiding(grid: &Grid, tiling: &Tiling, taken: &[Cell]) -> Ve
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `via_points_near` lists, for every map, exactly the via-points whose
+    /// cell lies in the map's domain rectangle (the map and its one-cell
+    /// ring), as asking every map about every cell would: maps of one row or
+    /// column of cells, square and oblong maps, every cell of the world.
+    #[test]
+    fn via_points_near_are_those_in_each_domain_rectangle() {
+        for (rows, cols, h, w) in [
+            (6, 6, 1, 1),
+            (8, 9, 2, 3),
+            (10, 10, 5, 5),
+            (12, 8, 4, 8),
+            (9, 5, 3, 1),
+        ] {
+            let tiling = Tiling::new(rows, cols, h, w).unwrap();
+            let specs: Vec<PointSpec> = (0..rows * cols)
+                .map(|i| PointSpec {
+                    name: format!("v{i}"),
+                    cell: Cell::new(i / cols, i % cols),
+                })
+                .collect();
+            let near = via_points_near(&tiling, &specs);
+            for map in tiling.map_ids() {
+                let o = tiling.map_origin(map);
+                let brute: Vec<u32> = (0..specs.len() as u32)
+                    .filter(|&k| {
+                        let c = specs[k as usize].cell;
+                        (o.row..=o.row + h + 1).contains(&(c.row + 1))
+                            && (o.col..=o.col + w + 1).contains(&(c.col + 1))
+                    })
+                    .collect();
+                assert_eq!(
+                    near[map.get()],
+                    brute,
+                    "{rows}×{cols} in {h}×{w} maps, {map}"
+                );
+            }
+        }
+    }
 
     /// The world, with one obstacle at global (2, 1): in map 2, and in the
     /// bottom halo of map 0.
