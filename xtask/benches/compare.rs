@@ -31,7 +31,7 @@ use std::hint::black_box;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use criterion::{Criterion, SamplingMode};
 use rand::{RngExt, SeedableRng};
@@ -214,6 +214,7 @@ fn h2(c: &mut Criterion) {
         }),
     );
     drop(field);
+    record("H2 breakdown", h2_breakdown(&g, goal));
     let mut group = c.benchmark_group("compare");
     group
         .sample_size(10)
@@ -227,6 +228,45 @@ fn h2(c: &mut Criterion) {
         })
     });
     group.finish();
+}
+
+/// Where H2's time goes, outside criterion (each phase is seconds long):
+/// the median of 3 timed runs of the symbolic analysis, the numeric
+/// factorization sequentially and with faer's `Par::rayon(2)` (which
+/// parallelises inside each supernode's dense kernels; the supernodes are
+/// visited one after another), and the one field; with the
+/// factorization's flop count and this core's dense rate.
+fn h2_breakdown(g: &Grid, goal: Cell) -> Value {
+    fn median(mut f: impl FnMut() -> f64) -> f64 {
+        let mut t: Vec<f64> = (0..3).map(|_| f()).collect();
+        t.sort_by(f64::total_cmp);
+        t[1]
+    }
+    let timed = |f: &mut dyn FnMut()| {
+        let t = Instant::now();
+        f();
+        t.elapsed().as_secs_f64()
+    };
+    let sym = Arc::new(GridSymbolic::new(g.rows(), g.cols()).unwrap());
+    let analysis =
+        median(|| timed(&mut || drop(black_box(GridSymbolic::new(g.rows(), g.cols()).unwrap()))));
+    let factor = |par: Par| {
+        median(|| {
+            timed(&mut || {
+                drop(black_box(
+                    DirectSolver::with_symbolic(Arc::clone(&sym), g, par).unwrap(),
+                ))
+            })
+        })
+    };
+    let (seq, two) = (factor(Par::Seq), factor(Par::rayon(2)));
+    let solver = DirectSolver::with_symbolic(Arc::clone(&sym), g, Par::Seq).unwrap();
+    let field = median(|| timed(&mut || drop(black_box(solver.fields(&[goal]).unwrap()))));
+    json!({
+        "analysis_s": analysis, "factorization_s": seq, "factorization_rayon2_s": two,
+        "field_s": field, "factor_flops": sym.factor_flops(), "factor_entries": sym.factor_len(),
+        "dense_flops_per_s": dense_rate(),
+    })
 }
 
 fn q1(c: &mut Criterion) {

@@ -362,6 +362,24 @@ fn breakdown(dir: &Path, side: &Value) -> Vec<String> {
             dense / 1e9
         ));
     }
+    let h2 = &side["H2 breakdown"];
+    if let Some(f) = h2["factorization_s"].as_f64() {
+        let num = |k: &str| h2[k].as_f64().unwrap_or(f64::NAN);
+        let (flops, dense) = (num("factor_flops"), num("dense_flops_per_s"));
+        out.push(format!(
+            "H2 breakdown (median of 3 runs each): symbolic analysis {}, numeric factorization {} ({:.1} Gflop, {:.1} Gflop/s, \
+             {:.0} % of this core's dense rate; at the full rate it would take {}), one field {}; \
+             faer's factorization with Par::rayon(2) {} (it parallelises inside each supernode, not across them)",
+            time(num("analysis_s")),
+            time(f),
+            flops / 1e9,
+            flops / f / 1e9,
+            100.0 * flops / f / dense,
+            time(flops / dense),
+            time(num("field_s")),
+            time(num("factorization_rayon2_s")),
+        ));
+    }
     if let (Some(floor), Some(q1)) = (m("Q1 streaming floor"), m("Q1")) {
         out.push(format!(
             "Q1 breakdown: streaming the sweep's bytes without the random gather takes {} ({:.0} % of the sweep); the rest, {}, is the gather of w at random successors",
@@ -581,6 +599,8 @@ mod tests {
         let side = json!({
             "W1": {"peak_resident_bytes": 1e8, "label": "w", "maps": 1, "via_points": 2, "controllers": 3},
             "W2": {"peak_resident_bytes": 2.1e9, "label": "r", "maps": 1, "via_points": 2, "controllers": 3},
+            "H2 breakdown": {"analysis_s": 0.25, "factorization_s": 2.0, "factorization_rayon2_s": 2.5,
+                             "field_s": 0.125, "factor_flops": 4e10, "dense_flops_per_s": 4e10},
         });
         // H1: 5 ms / 0.5 ms = 10×, just at its goal; H2: 2.9 s / 1 s
         // below 3×; Q1 120 ms / 10 ms = 12×.
@@ -646,6 +666,15 @@ mod tests {
             "{t}"
         );
         assert!(t.contains("takes 6.00 ms (60 % of the sweep)"), "{t}");
+        // 4e10 flops in 2 s: 20 Gflop/s, half the dense rate, 1 s at it.
+        assert!(
+            t.contains(
+                "symbolic analysis 250.00 ms, numeric factorization 2.00 s (40.0 Gflop, 20.0 Gflop/s, \
+                 50 % of this core's dense rate; at the full rate it would take 1.00 s), one field 125.00 ms; \
+                 faer's factorization with Par::rayon(2) 2.50 s"
+            ),
+            "{t}"
+        );
         assert!(
             t.contains("(one per pair, nothing else) take 5.00 ms (50 % of the sweep)"),
             "{t}"
