@@ -434,6 +434,7 @@ fn world_bench(c: &mut Criterion, id: &str, label: String, grid: &Grid) {
     let laid = World::lay_out(grid, &[], &[], &layout()).expect("the world builds");
     let peak = peak_resident().filter(|_| reset);
     assert!(laid.world.controller_count() > laid.linkage.len());
+    let memory = laid.world.memory();
     record(
         id,
         json!({
@@ -444,6 +445,10 @@ fn world_bench(c: &mut Criterion, id: &str, label: String, grid: &Grid) {
             "controllers": laid.world.controller_count(),
             "peak_resident_bytes": peak,
             "resident_before_bytes": before.filter(|_| reset),
+            "field_count": memory.field_count,
+            "field_bytes": memory.fields,
+            "path_bytes": memory.paths,
+            "grid_bytes": memory.grids,
         }),
     );
     drop(laid);

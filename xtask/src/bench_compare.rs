@@ -380,6 +380,20 @@ fn breakdown(dir: &Path, side: &Value) -> Vec<String> {
             time(num("factorization_rayon2_s")),
         ));
     }
+    for id in ["W1", "W2"] {
+        let w = &side[id];
+        if let Some(fields) = w["field_bytes"].as_f64() {
+            let mb = |k: &str| w[k].as_f64().unwrap_or(f64::NAN) / 1e6;
+            out.push(format!(
+                "{id} memory: the world keeps {} fields, {:.0} MB of ψ; the controllers' paths {:.0} MB; the grids {:.0} MB; peak resident {:.0} MB",
+                w["field_count"],
+                fields / 1e6,
+                mb("path_bytes"),
+                mb("grid_bytes"),
+                mb("peak_resident_bytes"),
+            ));
+        }
+    }
     if let (Some(floor), Some(q1)) = (m("Q1 streaming floor"), m("Q1")) {
         out.push(format!(
             "Q1 breakdown: streaming the sweep's bytes without the random gather takes {} ({:.0} % of the sweep); the rest, {}, is the gather of w at random successors",
@@ -598,7 +612,8 @@ mod tests {
         estimate(&dir, "Q1 gather floor", 5.0);
         let side = json!({
             "W1": {"peak_resident_bytes": 1e8, "label": "w", "maps": 1, "via_points": 2, "controllers": 3},
-            "W2": {"peak_resident_bytes": 2.1e9, "label": "r", "maps": 1, "via_points": 2, "controllers": 3},
+            "W2": {"peak_resident_bytes": 2.1e9, "label": "r", "maps": 1, "via_points": 2, "controllers": 3,
+                   "field_count": 7, "field_bytes": 1.5e9, "path_bytes": 2.5e8, "grid_bytes": 4e7},
             "H2 breakdown": {"analysis_s": 0.25, "factorization_s": 2.0, "factorization_rayon2_s": 2.5,
                              "field_s": 0.125, "factor_flops": 4e10, "dense_flops_per_s": 4e10},
         });
@@ -666,6 +681,11 @@ mod tests {
             "{t}"
         );
         assert!(t.contains("takes 6.00 ms (60 % of the sweep)"), "{t}");
+        assert!(
+            t.contains("W2 memory: the world keeps 7 fields, 1500 MB of ψ; the controllers' paths 250 MB; the grids 40 MB; peak resident 2100 MB")
+                && !t.contains("W1 memory"),
+            "{t}"
+        );
         // 4e10 flops in 2 s: 20 Gflop/s, half the dense rate, 1 s at it.
         assert!(
             t.contains(

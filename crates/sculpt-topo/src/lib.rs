@@ -59,5 +59,5 @@ pub use crate::sim::{ExecutionModel, Outcome, Simulator};
 pub use crate::visibility::{FeatureModel, line_of_sight};
 pub use crate::world::{
     ActionId, Csr, Edge, Feature, FeatureId, HINTED_NAME_LEN, ViaPoint, ViaPointId, World,
-    WorldConfig, auto_linkage, auto_linkage_avoiding, closest_names,
+    WorldConfig, WorldMemory, auto_linkage, auto_linkage_avoiding, closest_names,
 };

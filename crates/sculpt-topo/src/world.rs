@@ -115,6 +115,23 @@ pub struct Edge {
     pub length: f64,
 }
 
+/// What a [`World`]'s largest parts take on the heap ([`World::memory`]).
+/// The rest (via-points, the CSR arrays, sightings) is small beside them on
+/// large worlds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WorldMemory {
+    /// The number of harmonic fields kept: one per via-point per map
+    /// domain it is in (for the controllers the simulator runs).
+    pub field_count: usize,
+    /// Their ψ values: 8 bytes a cell of a map's domain (the map and its
+    /// one-cell ring).
+    pub fields: usize,
+    /// The controllers' geometric paths ([`Edge::cells`]).
+    pub paths: usize,
+    /// The world's grid and every domain's grid (one byte a cell).
+    pub grids: usize,
+}
+
 /// The compact adjacency of the connectivity graph, for learners that sweep
 /// every state-action pair: the actions applicable at state `s` are
 /// `actions[offsets[s]..offsets[s + 1]]`, ascending, and `lengths` holds
@@ -415,6 +432,31 @@ impl World {
     /// The parameters the world was built with.
     pub fn config(&self) -> &WorldConfig {
         &self.config
+    }
+
+    /// What the world's largest parts take on the heap, in bytes, counted
+    /// from their lengths (not their allocators' rounding): see
+    /// [`WorldMemory`].
+    pub fn memory(&self) -> WorldMemory {
+        let fields = self
+            .domains
+            .iter()
+            .flat_map(|d| &d.fields)
+            .map(|f| std::mem::size_of_val(f.psi_values()))
+            .sum();
+        let paths = self
+            .edges
+            .iter()
+            .map(|e| std::mem::size_of_val(e.cells.as_slice()))
+            .sum();
+        let field_count = self.domains.iter().map(|d| d.fields.len()).sum();
+        let grids = self.grid.len() + self.domains.iter().map(|d| d.grid.len()).sum::<usize>();
+        WorldMemory {
+            field_count,
+            fields,
+            paths,
+            grids,
+        }
     }
 
     /// The via-points, indexed by [`ViaPointId`].
@@ -1095,6 +1137,13 @@ mod tests {
         assert_eq!(members(1), [1, 3]);
         assert_eq!(members(2), [1, 3, 4]);
         assert_eq!(members(3), [2, 3]);
+        // Memory: 10 fields of 4×5 domain cells at 8 bytes; the world's 24
+        // cells and 4 domains of 20; 16 bytes a path cell.
+        let m = w.memory();
+        assert_eq!((m.field_count, m.fields, m.grids), (10, 1600, 104));
+        let cells: usize = w.edges().iter().map(|e| e.cells.len()).sum();
+        assert!(cells > w.edges().len());
+        assert_eq!(m.paths, 16 * cells);
         // Each member's field has its own local cell as the goal.
         let d2 = w.domain(MapId(2));
         for (v, local) in [
