@@ -2,12 +2,15 @@
 //! refuses a world too large to finish.
 //!
 //! The estimate counts, per map, the via-points whose cell lies in the
-//! map's controller domain (the map and its one-cell halo): each keeps one
+//! map's controller domain (the map and its one-cell halo): each has one
 //! harmonic field of the domain (8 bytes a cell) and, for every other member,
 //! one controller path (at most about `map_rows + map_cols` cells of 16
 //! bytes in the estimate). It ignores obstacles, so it is an upper bound of
 //! the dominant terms, not a prediction; the shared grid (1 byte a cell) is
-//! added. A 5000×5000 map split into 50×50 maps with 26 000 linkage
+//! added. The fields are counted as if all were kept, which is the most a
+//! world can come to hold: a built world keeps none, and a simulator with
+//! slips makes a map's fields when it first slips there
+//! ([`World::memory`](crate::World::memory) says what is kept). A 5000×5000 map split into 50×50 maps with 26 000 linkage
 //! via-points is estimated at about 1.4 GB; a free 1000×1000 map with a
 //! via-point on every cell at about 22 TB.
 

@@ -206,6 +206,10 @@ impl<'w> Simulator<'w> {
         let domain = world.domain(edge.map);
         let field = domain
             .field_of(edge.to)
+            .map_err(|source| TopoError::Harmonic {
+                map: edge.map,
+                source,
+            })?
             .expect("the goal is a member of the edge's map");
         let mut here = domain
             .to_local(edge.cells[0])

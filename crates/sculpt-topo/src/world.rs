@@ -1,7 +1,7 @@
 //! The topological world: maps, via-points, controllers and the
 //! connectivity graph.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use rayon::prelude::*;
 use sculpt_grid::{Cell, Grid, MapId, Occupancy, Tiling};
@@ -120,8 +120,10 @@ pub struct Edge {
 /// large worlds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct WorldMemory {
-    /// The number of harmonic fields kept: one per via-point per map
-    /// domain it is in (for the controllers the simulator runs).
+    /// The number of harmonic fields kept. The build traces every
+    /// controller's path and keeps none; a simulator with slips
+    /// ([`ExecutionModel::Slip`](crate::ExecutionModel::Slip)) makes a map's
+    /// fields (one per via-point in its domain) when it first slips there.
     pub field_count: usize,
     /// Their ψ values: 8 bytes a cell of a map's domain (the map and its
     /// one-cell ring).
@@ -168,8 +170,16 @@ pub(crate) struct Domain {
     pub(crate) grid: Grid,
     /// Via-points in the domain, ascending.
     pub(crate) members: Vec<ViaPointId>,
-    /// The harmonic field of each member, parallel to `members`.
-    pub(crate) fields: Vec<Field>,
+    /// Their domain cells, parallel to `members`.
+    locals: Vec<Cell>,
+    /// The symbolic analysis shared by every map of the world.
+    symbolic: Arc<GridSymbolic>,
+    /// The harmonic field of each member, parallel to `members`: made when
+    /// first asked for (the simulator's slips), not kept from the build,
+    /// whose controllers' paths are all a world needs otherwise. The same
+    /// factorization and solves as at the build, so the same values, bit
+    /// for bit.
+    fields: OnceLock<Vec<Field>>,
 }
 
 impl Domain {
@@ -189,9 +199,36 @@ impl Domain {
         )
     }
 
-    /// The field of member `t`.
-    pub(crate) fn field_of(&self, t: ViaPointId) -> Option<&Field> {
-        self.members.binary_search(&t).ok().map(|k| &self.fields[k])
+    /// The field of member `t` (`Ok(None)` if `t` is no member), made with
+    /// every other member's on the first call.
+    ///
+    /// # Errors
+    /// The harmonic solver's, which the build met first (it made the same
+    /// fields), so a built world does not return them.
+    pub(crate) fn field_of(&self, t: ViaPointId) -> Result<Option<&Field>, HarmonicError> {
+        let Ok(k) = self.members.binary_search(&t) else {
+            return Ok(None);
+        };
+        let fields = match self.fields.get() {
+            Some(fields) => fields,
+            None => {
+                let made = self.solve()?;
+                self.fields.get_or_init(|| made)
+            }
+        };
+        Ok(Some(&fields[k]))
+    }
+
+    /// The fields of all members, in `members`' order, from one
+    /// factorization.
+    fn solve(&self) -> Result<Vec<Field>, HarmonicError> {
+        let solver = DirectSolver::with_symbolic(Arc::clone(&self.symbolic), &self.grid, Par::Seq)?;
+        solver.fields(&self.locals)
+    }
+
+    /// The fields made so far (none until the first [`Domain::field_of`]).
+    fn kept_fields(&self) -> &[Field] {
+        self.fields.get().map_or(&[], Vec::as_slice)
     }
 }
 
@@ -441,7 +478,7 @@ impl World {
         let fields = self
             .domains
             .iter()
-            .flat_map(|d| &d.fields)
+            .flat_map(|d| d.kept_fields())
             .map(|f| std::mem::size_of_val(f.psi_values()))
             .sum();
         let paths = self
@@ -449,7 +486,7 @@ impl World {
             .iter()
             .map(|e| std::mem::size_of_val(e.cells.as_slice()))
             .sum();
-        let field_count = self.domains.iter().map(|d| d.fields.len()).sum();
+        let field_count = self.domains.iter().map(|d| d.kept_fields().len()).sum();
         let grids = self.grid.len() + self.domains.iter().map(|d| d.grid.len()).sum::<usize>();
         WorldMemory {
             field_count,
@@ -833,14 +870,15 @@ fn build_domain(
         origin,
         grid: dgrid,
         members: Vec::new(),
-        fields: Vec::new(),
+        locals: Vec::new(),
+        symbolic: Arc::clone(symbolic),
+        fields: OnceLock::new(),
     };
-    let mut locals = Vec::new();
     for &k in near {
         let p = &via_points[k as usize];
         if let Some(local) = domain.to_local(p.cell).filter(|&l| domain.grid.is_free(l)) {
             domain.members.push(ViaPointId(k));
-            locals.push(local);
+            domain.locals.push(local);
         }
     }
     let mut edges = Vec::new();
@@ -850,21 +888,25 @@ fn build_domain(
     let harmonic = |source: HarmonicError| TopoError::Harmonic { map, source };
     let solver = DirectSolver::with_symbolic(Arc::clone(symbolic), &domain.grid, Par::Seq)
         .map_err(harmonic)?;
-    domain.fields = solver.fields(&locals).map_err(harmonic)?;
-    let components = solver.components();
+    // The fields trace the controllers' paths and are dropped with the
+    // solver: the simulator makes them again if it needs them
+    // (`Domain::field_of`).
+    let fields = solver.fields(&domain.locals).map_err(harmonic)?;
+    let (locals, components) = (&domain.locals, solver.components());
     for (i, &s) in domain.members.iter().enumerate() {
         for (j, &t) in domain.members.iter().enumerate() {
             if i == j || !components.connected(locals[i], locals[j]) {
                 continue;
             }
-            let path = domain.fields[j].descend(locals[i]).map_err(|source| {
-                TopoError::ControllerFailed {
-                    from: via_points[s.get()].name.clone(),
-                    to: via_points[t.get()].name.clone(),
-                    map,
-                    source,
-                }
-            })?;
+            let path =
+                fields[j]
+                    .descend(locals[i])
+                    .map_err(|source| TopoError::ControllerFailed {
+                        from: via_points[s.get()].name.clone(),
+                        to: via_points[t.get()].name.clone(),
+                        map,
+                        source,
+                    })?;
             edges.push(Edge {
                 from: s,
                 to: t,
@@ -1055,7 +1097,9 @@ mod tests {
             origin,
             grid,
             members: Vec::new(),
-            fields: Vec::new(),
+            locals: Vec::new(),
+            symbolic: Arc::new(GridSymbolic::new(4, 5).unwrap()),
+            fields: OnceLock::new(),
         }
     }
 
@@ -1137,31 +1181,60 @@ mod tests {
         assert_eq!(members(1), [1, 3]);
         assert_eq!(members(2), [1, 3, 4]);
         assert_eq!(members(3), [2, 3]);
-        // Memory: 10 fields of 4×5 domain cells at 8 bytes; the world's 24
-        // cells and 4 domains of 20; 16 bytes a path cell.
+        // Memory: no field is kept from the build; the world's 24 cells and
+        // 4 domains of 20; 16 bytes a path cell.
         let m = w.memory();
-        assert_eq!((m.field_count, m.fields, m.grids), (10, 1600, 104));
+        assert_eq!((m.field_count, m.fields, m.grids), (0, 0, 104));
         let cells: usize = w.edges().iter().map(|e| e.cells.len()).sum();
         assert!(cells > w.edges().len());
         assert_eq!(m.paths, 16 * cells);
-        // Each member's field has its own local cell as the goal.
+        // Each member's field has its own local cell as the goal, made on
+        // the first ask, for every member of the map at once.
         let d2 = w.domain(MapId(2));
         for (v, local) in [
             (1, Cell::new(0, 3)),
             (3, Cell::new(1, 4)),
             (4, Cell::new(0, 2)),
         ] {
-            let f = d2.field_of(ViaPointId(v)).unwrap();
+            let f = d2.field_of(ViaPointId(v)).unwrap().unwrap();
             assert_eq!(f.goals().cells(), [local], "member {v}");
             assert_eq!(f.grid(), &d2.grid);
         }
-        assert!(d2.field_of(ViaPointId(0)).is_none());
-        assert!(d2.field_of(ViaPointId(2)).is_none());
+        assert!(d2.field_of(ViaPointId(0)).unwrap().is_none());
+        assert!(d2.field_of(ViaPointId(2)).unwrap().is_none());
+        // 3 fields of 20 cells at 8 bytes.
+        assert_eq!((w.memory().field_count, w.memory().fields), (3, 480));
         let d1 = w.domain(MapId(1));
         assert_eq!(
-            d1.field_of(ViaPointId(3)).unwrap().goals().cells(),
+            d1.field_of(ViaPointId(3)).unwrap().unwrap().goals().cells(),
             [Cell::new(3, 1)]
         );
+        assert_eq!((w.memory().field_count, w.memory().fields), (5, 800));
+    }
+
+    /// The fields the simulator makes after the build descend along exactly
+    /// the paths the build traced with its own (dropped) fields: the same
+    /// values, for every controller of a world with obstacles and shared
+    /// borders.
+    #[test]
+    fn fields_made_later_trace_the_builds_paths() {
+        let grid = Grid::parse_text(
+            "..........\n..#.......\n..#..##...\n.......#..\n##.....#..\n....#.....\n",
+        )
+        .unwrap();
+        let tiling = Tiling::new(6, 10, 3, 5).unwrap();
+        let linkage = auto_linkage(&grid, &tiling);
+        let w = World::split(&grid, 3, 5, &linkage, &[], &WorldConfig::PAPER).unwrap();
+        assert!(w.edges().len() >= 8, "{} controllers", w.edges().len());
+        for e in w.edges() {
+            let d = w.domain(e.map);
+            let field = d.field_of(e.to).unwrap().expect("a member");
+            let start = d.to_local(e.cells[0]).unwrap();
+            let path = field.descend(start).unwrap();
+            let global: Vec<Cell> = path.cells.iter().map(|&c| d.to_global(c)).collect();
+            assert_eq!(global, e.cells, "{:?} → {:?} in {}", e.from, e.to, e.map);
+            assert_eq!(path.length, e.length);
+        }
     }
 
     /// Hints are ranked by edit distance, ties by name, whatever order the
