@@ -43,7 +43,6 @@ use faer::linalg::solvers::Solve;
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::perm::PermRef;
 use faer::prelude::{Reborrow, ReborrowMut};
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
@@ -68,10 +67,19 @@ use crate::{Field, GoalSet, HarmonicError, HarmonicSolver};
 pub struct GridSymbolic {
     rows: usize,
     cols: usize,
-    /// Upper-triangular CSC pattern: column `j` holds up (`j − cols`), left
-    /// (`j − 1`) and the diagonal, in that (sorted) order.
+    /// The lower-triangular CSC pattern of `P A Pᵀ`, already in the
+    /// elimination order (so that faer neither permutes nor transposes the
+    /// matrix at each factorization): column `k` holds the diagonal, then the
+    /// later neighbours of cell `fwd[k]`, rows ascending.
     col_ptr: Vec<u32>,
     row_idx: Vec<u32>,
+    /// For each stored entry, the row-major cells `(i, j)` it couples
+    /// (`i == j` on the diagonal).
+    entry_cells: Vec<(u32, u32)>,
+    /// The elimination order: `fwd[k]` is the row-major cell eliminated
+    /// `k`-th, `inv` its inverse.
+    fwd: Vec<u32>,
+    inv: Vec<u32>,
     symbolic: SymbolicCholesky<u32>,
     /// For each position of the permuted order, its supernode.
     super_of: Vec<u32>,
@@ -86,31 +94,21 @@ impl GridSymbolic {
         let n = n.ok_or(HarmonicError::TooLarge {
             cells: rows.saturating_mul(cols),
         })?;
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::with_capacity(3 * n);
-        col_ptr.push(0u32);
-        for j in 0..n {
-            let (r, c) = (j / cols, j % cols);
-            if r > 0 {
-                row_idx.push((j - cols) as u32);
-            }
-            if c > 0 {
-                row_idx.push((j - 1) as u32);
-            }
-            row_idx.push(j as u32);
-            col_ptr.push(row_idx.len() as u32);
-        }
         let fwd = nested_dissection(rows, cols);
         let mut inv = vec![0u32; n];
         for (k, &i) in fwd.iter().enumerate() {
             inv[i as usize] = k as u32;
         }
-        let perm = PermRef::new_checked(&fwd, &inv, n);
-        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let (col_ptr, row_idx, entry_cells) = permuted_lower_pattern(rows, cols, &fwd, &inv);
+        // faer analyses an identity-ordered pattern as its upper triangle
+        // (whatever the side it is told), and factors the lower one without
+        // transposing it: the analysis gets the transpose.
+        let (up_ptr, up_idx) = transpose_pattern(&col_ptr, &row_idx);
+        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &up_ptr, None, &up_idx);
         let symbolic = factorize_symbolic_cholesky(
             pattern,
             Side::Upper,
-            SymmetricOrdering::Custom(perm),
+            SymmetricOrdering::Identity,
             CholeskySymbolicParams {
                 // The dense kernels of the supernodal factorization beat the
                 // simplicial one on these patterns from 50×50 up (measured:
@@ -138,6 +136,9 @@ impl GridSymbolic {
             cols,
             col_ptr,
             row_idx,
+            entry_cells,
+            fwd,
+            inv,
             symbolic,
             super_of,
         })
@@ -186,34 +187,108 @@ impl GridSymbolic {
         }
     }
 
-    /// The upper-triangular CSC pattern `(col_ptr, row_idx)`.
+    /// The lower-triangular CSC pattern `(col_ptr, row_idx)` of `P A Pᵀ`,
+    /// in the elimination order.
     pub(crate) fn pattern(&self) -> (&[u32], &[u32]) {
         (&self.col_ptr, &self.row_idx)
     }
 
-    /// faer's symbolic factorization.
+    /// The elimination order `(fwd, inv)`: `fwd[k]` is the row-major cell
+    /// eliminated `k`-th, `inv[fwd[k]] == k`. faer's factorization is of
+    /// `P A Pᵀ` with the identity ordering: vectors go into this order
+    /// before a solve with it and come back after.
+    pub(crate) fn order(&self) -> (&[u32], &[u32]) {
+        (&self.fwd, &self.inv)
+    }
+
+    /// faer's symbolic factorization of `P A Pᵀ` (identity ordering).
     pub(crate) fn cholesky(&self) -> &SymbolicCholesky<u32> {
         &self.symbolic
     }
 
-    /// The values of `A` for `grid`, in the shared pattern.
+    /// The values of `P A Pᵀ` for `grid`, in the shared pattern: 4 on a free
+    /// cell's diagonal and −1 to each free orthogonal neighbour; 1 on an
+    /// obstacle's diagonal and 0 to its neighbours.
     pub(crate) fn values(&self, grid: &Grid) -> Vec<f64> {
         let mask = grid.obstacle_mask();
-        let cols = self.cols;
-        let mut val = Vec::with_capacity(self.row_idx.len());
-        for j in 0..mask.len() {
-            let (r, c) = (j / cols, j % cols);
-            let free = !mask[j];
-            if r > 0 {
-                val.push(if free && !mask[j - cols] { -1.0 } else { 0.0 });
-            }
-            if c > 0 {
-                val.push(if free && !mask[j - 1] { -1.0 } else { 0.0 });
-            }
-            val.push(if free { 4.0 } else { 1.0 });
-        }
-        val
+        self.entry_cells
+            .iter()
+            .map(|&(i, j)| {
+                let (free_i, free_j) = (!mask[i as usize], !mask[j as usize]);
+                match (i == j, free_i) {
+                    (true, true) => 4.0,
+                    (true, false) => 1.0,
+                    (false, _) if free_i && free_j => -1.0,
+                    (false, _) => 0.0,
+                }
+            })
+            .collect()
     }
+}
+
+/// The transpose of an `n × n` CSC pattern, rows ascending in each column.
+fn transpose_pattern(col_ptr: &[u32], row_idx: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let n = col_ptr.len() - 1;
+    let mut t_ptr = vec![0u32; n + 1];
+    for &r in row_idx {
+        t_ptr[r as usize + 1] += 1;
+    }
+    for k in 0..n {
+        t_ptr[k + 1] += t_ptr[k];
+    }
+    let mut next = t_ptr.clone();
+    let mut t_idx = vec![0u32; row_idx.len()];
+    for j in 0..n {
+        for &r in &row_idx[col_ptr[j] as usize..col_ptr[j + 1] as usize] {
+            t_idx[next[r as usize] as usize] = j as u32;
+            next[r as usize] += 1;
+        }
+    }
+    (t_ptr, t_idx)
+}
+
+/// The lower-triangular CSC pattern of the 5-point matrix of a
+/// `rows × cols` grid in the elimination order `fwd` (`inv` its inverse):
+/// `(col_ptr, row_idx, entry_cells)`, column `k` holding the diagonal and
+/// then the neighbours of cell `fwd[k]` eliminated after it, rows ascending,
+/// and `entry_cells` the row-major cells each entry couples.
+fn permuted_lower_pattern(
+    rows: usize,
+    cols: usize,
+    fwd: &[u32],
+    inv: &[u32],
+) -> (Vec<u32>, Vec<u32>, Vec<(u32, u32)>) {
+    let n = fwd.len();
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(3 * n);
+    let mut entry_cells = Vec::with_capacity(3 * n);
+    col_ptr.push(0u32);
+    let mut later: Vec<(u32, u32)> = Vec::with_capacity(4);
+    for (k, &i) in fwd.iter().enumerate() {
+        let i = i as usize;
+        let (r, c) = (i / cols, i % cols);
+        later.clear();
+        let neighbours = [
+            (r > 0).then(|| i - cols),
+            (c > 0).then(|| i - 1),
+            (c + 1 < cols).then(|| i + 1),
+            (r + 1 < rows).then(|| i + cols),
+        ];
+        for j in neighbours.into_iter().flatten() {
+            if inv[j] as usize > k {
+                later.push((inv[j], j as u32));
+            }
+        }
+        later.sort_unstable();
+        row_idx.push(k as u32);
+        entry_cells.push((i as u32, i as u32));
+        for &(row, j) in &later {
+            row_idx.push(row);
+            entry_cells.push((i as u32, j));
+        }
+        col_ptr.push(row_idx.len() as u32);
+    }
+    (col_ptr, row_idx, entry_cells)
 }
 
 /// The harmonic fields of one map, from one sparse Cholesky factorization
@@ -291,7 +366,7 @@ impl DirectSolver {
             symbolic.symbolic.factorize_numeric_llt(
                 &mut l_values,
                 a,
-                Side::Upper,
+                Side::Lower,
                 Default::default(),
                 par,
                 MemStack::new(&mut mem),
@@ -362,10 +437,7 @@ impl DirectSolver {
             // plain solve is always correct.
             return self.greens_plain(goals);
         };
-        let (_, inv) = sym
-            .perm()
-            .expect("a custom ordering is always stored")
-            .arrays();
+        let inv = &self.symbolic.inv;
         let l = SupernodalLltRef::new(sn, &self.l_values);
         // x in the permuted order, row-major (n × k): measured faster than
         // column-major for the many small supernodes of a 50×50 map.
@@ -389,15 +461,17 @@ impl DirectSolver {
         let n = self.grid.len();
         let k = goals.len();
         let sym = &self.symbolic.symbolic;
+        let (_, inv) = self.symbolic.order();
         let mut rhs = Mat::<f64>::zeros(n, k);
         for (j, &g) in goals.iter().enumerate() {
-            rhs[(self.grid.index(g).expect("goals are validated").get(), j)] = 1.0;
+            let i = self.grid.index(g).expect("goals are validated").get();
+            rhs[(inv[i] as usize, j)] = 1.0;
         }
         let llt = LltRef::new(sym, &self.l_values);
         let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(k, self.par));
         llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), self.par, MemStack::new(&mut mem));
         (0..k)
-            .map(|j| (0..n).map(|i| rhs[(i, j)]).collect())
+            .map(|j| (0..n).map(|i| rhs[(inv[i] as usize, j)]).collect())
             .collect()
     }
 
@@ -586,5 +660,74 @@ impl HarmonicSolver for DirectSolver {
 
     fn field(&self, goals: &[Cell]) -> Result<Field, HarmonicError> {
         DirectSolver::field(self, goals)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The stored lower triangle is `P A Pᵀ` entry for entry, against `A`
+    /// written out densely from its definition (4 / −1 between free cells, a
+    /// decoupled 1 on obstacles), every entry of its lower triangle present,
+    /// rows ascending; and the analysis' transpose is its upper triangle.
+    #[test]
+    fn the_stored_pattern_is_the_permuted_matrix() {
+        let grid = Grid::parse_text(".#.....\n.....#.\n..##...\n.......\n#......\n").unwrap();
+        let (rows, cols) = (grid.rows(), grid.cols());
+        let n = rows * cols;
+        let sym = GridSymbolic::new(rows, cols).unwrap();
+        let mask = grid.obstacle_mask();
+        let mut dense = vec![vec![0.0f64; n]; n];
+        for i in 0..n {
+            dense[i][i] = if mask[i] { 1.0 } else { 4.0 };
+            let (r, c) = (i / cols, i % cols);
+            for j in [
+                (r > 0).then(|| i - cols),
+                (c > 0).then(|| i - 1),
+                (c + 1 < cols).then(|| i + 1),
+                (r + 1 < rows).then(|| i + cols),
+            ]
+            .into_iter()
+            .flatten()
+            {
+                if !mask[i] && !mask[j] {
+                    dense[i][j] = -1.0;
+                }
+            }
+        }
+        let (fwd, inv) = sym.order();
+        assert!((0..n).all(|i| fwd[inv[i] as usize] as usize == i));
+        let (col_ptr, row_idx) = sym.pattern();
+        let values = sym.values(&grid);
+        let mut stored = vec![vec![None; n]; n];
+        for k in 0..n {
+            let col = &row_idx[col_ptr[k] as usize..col_ptr[k + 1] as usize];
+            assert_eq!(
+                col.first(),
+                Some(&(k as u32)),
+                "column {k} starts at its diagonal"
+            );
+            assert!(col.windows(2).all(|w| w[0] < w[1]), "column {k} ascending");
+            for (q, &r) in col.iter().enumerate() {
+                stored[r as usize][k] = Some(values[col_ptr[k] as usize + q]);
+            }
+        }
+        for r in 0..n {
+            for k in 0..=r {
+                let want = dense[fwd[r] as usize][fwd[k] as usize];
+                match stored[r][k] {
+                    Some(v) => assert_eq!(v, want, "({r}, {k})"),
+                    None => assert_eq!(want, 0.0, "({r}, {k}) missing"),
+                }
+            }
+        }
+        let (up_ptr, up_idx) = transpose_pattern(col_ptr, row_idx);
+        for j in 0..n {
+            for &r in &up_idx[up_ptr[j] as usize..up_ptr[j + 1] as usize] {
+                assert!(stored[j][r as usize].is_some() && r as usize <= j);
+            }
+        }
+        assert_eq!(up_idx.len(), row_idx.len());
     }
 }

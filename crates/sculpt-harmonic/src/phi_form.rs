@@ -72,7 +72,7 @@ pub fn solve_phi(grid: &Grid, goals: &[Cell]) -> Result<PhiField, HarmonicError>
     sym.factorize_numeric_llt(
         &mut l,
         a,
-        Side::Upper,
+        Side::Lower,
         Default::default(),
         par,
         MemStack::new(&mut mem),
@@ -86,11 +86,14 @@ pub fn solve_phi(grid: &Grid, goals: &[Cell]) -> Result<PhiField, HarmonicError>
             .binary_search(&Cell::new(i / cols, i % cols))
             .is_ok()
     };
+    // In the factor's elimination order: cell i is row inv[i].
+    let (_, inv) = symbolic.order();
     let mut rhs = Mat::<f64>::zeros(n, 1);
     for i in 0..n {
+        let row = inv[i] as usize;
         let (r, c) = (i / cols, i % cols);
         if mask[i] {
-            rhs[(i, 0)] = 1.0;
+            rhs[(row, 0)] = 1.0;
         } else if !goal(i) {
             let blocked = |nr: Option<usize>, nc: Option<usize>| match (nr, nc) {
                 (Some(nr), Some(nc)) if nr < rows && nc < cols => mask[nr * cols + nc],
@@ -105,13 +108,13 @@ pub fn solve_phi(grid: &Grid, goals: &[Cell]) -> Result<PhiField, HarmonicError>
             .iter()
             .filter(|&&b| b)
             .count();
-            rhs[(i, 0)] = k as f64;
+            rhs[(row, 0)] = k as f64;
         }
     }
     let llt = LltRef::new(sym, &l);
     let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(1, par));
     llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), par, MemStack::new(&mut mem));
-    let phi = (0..n).map(|i| rhs[(i, 0)]).collect();
+    let phi = (0..n).map(|i| rhs[(inv[i] as usize, 0)]).collect();
     Ok(PhiField {
         grid: grid.clone(),
         components: grid.components(),
