@@ -523,7 +523,7 @@ fn a1_splits(rows: &Value) -> Vec<String> {
         .into_iter()
         .flatten()
         .filter(|r| r["gesture"].as_str().is_some_and(|g| g.contains("advice")))
-        .filter(|r| r["split"].is_object())
+        .filter(|r| r["split"]["source"].is_string())
         .map(|r| {
             let s = &r["split"];
             format!(
@@ -544,6 +544,24 @@ fn a1_splits(rows: &Value) -> Vec<String> {
                 ms(s, "draw"),
             )
         })
+        .chain(
+            rows.as_array()
+                .into_iter()
+                .flatten()
+                .filter(|r| {
+                    r["gesture"]
+                        .as_str()
+                        .is_some_and(|g| g.starts_with("outside the browser"))
+                })
+                .map(|r| {
+                    format!(
+                        "A1 {}: the snapshot's event after {} ms, the whole response after {} ms (a plain HTTP client on the same server)",
+                        r["gesture"].as_str().unwrap_or("?"),
+                        ms(r, "latency_ms"),
+                        ms(r, "request_ms"),
+                    )
+                }),
+        )
         .collect()
 }
 
@@ -626,6 +644,8 @@ mod tests {
                     "split": {"source": "event", "send": 1.0, "server": 0.5, "answer": 9.0,
                               "arrive": 10.5, "parse": 0.25, "wait": 0.0, "draw": 4.0}},
                             {"gesture": "Undo button", "latency_ms": 99.0},
+                            {"gesture": "outside the browser: pair a → b (1)", "latency_ms": 1.25, "request_ms": 2.0,
+                             "split": {"bytes": 10}},
                             {"gesture": "drag b → c (advice 2)", "latency_ms": 16.5}]),
         );
         let t = table(&dir, &side, &peers, &a1, false);
@@ -672,6 +692,10 @@ mod tests {
                  the server's answer to its headers on the page 9.0 ms, gesture to the snapshot \
                  on the page 10.5 ms (from the event stream), parse 0.2 ms, wait 0.0 ms, redraw 4.0 ms"
             ) && t.matches("A1 split").count() == 1,
+            "{t}"
+        );
+        assert!(
+            t.contains("A1 outside the browser: pair a → b (1): the snapshot's event after 1.2 ms, the whole response after 2.0 ms"),
             "{t}"
         );
         assert!(

@@ -18,7 +18,7 @@ import { drawTimelineButtons } from './timeline.js';
  * request's start), `arrive` (gesture to the snapshot's arrival on the
  * page: `send`, the server, the transfer and the page's event loop),
  * `parse`, `wait` (parsed to the redraw's start: the queue of snapshots)
- * and `draw`, in ms; `server`, the server's own time for the request
+ * and `draw`, in ms, with each panel's part of the draw in `panels`; `server`, the server's own time for the request
  * (its `Server-Timing`), `answer`, from the server's sending of the answer
  * to its headers on the page (one clock: a server on the page's machine),
  * and `body`, the response body's transfer.
@@ -62,6 +62,7 @@ function split(t0, sent, drawn, timing) {
     parse: arrival ? ms(arrival.parsedAt - arrival.at) : null,
     wait: arrival ? ms(drawn.begun - arrival.parsedAt) : null,
     draw: drawn ? ms(drawn.at - drawn.begun) : null,
+    panels: drawn ? drawn.panels : null,
     server: timing.serverMs,
     answer: timing.sentAt === null ? null : ms(timing.headersAt - timing.sentAt),
     body: ms(timing.bodyAt - timing.headersAt),

@@ -42,9 +42,13 @@ function drawChart(el, curves, valuesOf, name) {
     svg('text', { class: 'axis-name', x: m.l, y: 11, 'text-anchor': 'middle', text: name }));
   curves.forEach((c, i) => {
     const values = valuesOf(c);
-    const step = Math.max(1, Math.floor(c.sweeps.length / 400));
-    const pts = c.sweeps.filter((_, k) => k % step === 0 || k === c.sweeps.length - 1)
-      .map((s) => `${sx(s).toFixed(1)},${sy(values[c.sweeps.indexOf(s)]).toFixed(1)}`);
+    // At most about 400 points a curve (every step-th sweep, and the last).
+    const n = c.sweeps.length;
+    const step = Math.max(1, Math.floor(n / 400));
+    const pts = [];
+    for (let k = 0; k < n; k += 1) {
+      if (k % step === 0 || k === n - 1) pts.push(`${sx(c.sweeps[k]).toFixed(1)},${sy(values[k]).toFixed(1)}`);
+    }
     el.append(svg('polyline', { class: 'series', points: pts.join(' '), stroke: PALETTE[i % PALETTE.length] },
       [svg('title', { text: `${c.from}, a^${c.to}` })]));
   });

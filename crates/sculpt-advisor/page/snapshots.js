@@ -43,22 +43,30 @@ async function applySnapshot(snapshot, source, arrival) {
   state.snapshot = { ...snap, world: null };
   state.numbers = null;
   const begun = performance.now();
-  drawSnapshot(state.snapshot);
-  state.drawn = { revision: snap.revision, at: performance.now(), begun, source, arrival: arrival || null };
+  const panels = drawSnapshot(state.snapshot);
+  state.drawn = { revision: snap.revision, at: performance.now(), begun, source, arrival: arrival || null, panels };
   document.body.dataset.lastDrawMs = (state.drawn.at - begun).toFixed(1);
   document.body.dataset.revision = String(snap.revision);
   document.body.dataset.source = source;
   return true;
 }
 
+/** Redraws every panel; returns each one's time in ms (to 0.1). */
 function drawSnapshot(snap) {
-  drawHeader(snap);
-  drawTask(snap);
-  drawLearning(snap);
-  drawRouteSummary(snap);
-  drawInspector();
-  drawTimeline(snap.timeline);
-  drawCurves(snap.learning);
-  drawExplore(snap);
-  drawDraft(snap);
+  const panels = {};
+  const timed = (name, draw) => {
+    const t = performance.now();
+    draw();
+    panels[name] = Math.round((performance.now() - t) * 10) / 10;
+  };
+  timed('header', () => drawHeader(snap));
+  timed('task', () => drawTask(snap));
+  timed('map', () => drawLearning(snap));
+  timed('route', () => drawRouteSummary(snap));
+  timed('inspector', () => drawInspector());
+  timed('timeline', () => drawTimeline(snap.timeline));
+  timed('curves', () => drawCurves(snap.learning));
+  timed('explore', () => drawExplore(snap));
+  timed('draft', () => drawDraft(snap));
+  return panels;
 }

@@ -23,6 +23,7 @@
 //! `SCULPT_CHROMIUM`, `SCULPT_CHROMEDRIVER`) the tests print a skip line and
 //! pass, unless `CI=true`, where they fail saying what to install.
 
+mod support;
 mod webdriver;
 
 use std::path::{Path, PathBuf};
@@ -340,7 +341,57 @@ fn paper_advice_by_drag_undo_redo_and_save() {
         message.trim()
     ));
     say(&format!("screenshots: {}", shots.display()));
+    latencies.0.extend(outside_the_browser(&server));
     latencies.check("paper", PAPER_LIMIT_MS);
+}
+
+/// The same two pieces of advice on a fresh paper session of the same
+/// server from a plain HTTP client (no browser): for each, the time to the
+/// whole response and to the snapshot's event on the session's stream, as
+/// `(what, event ms, response ms, NaN, split)` rows whose names start with
+/// "outside the browser" (bench-compare's A1 notes; not held to a limit
+/// beyond the page's).
+fn outside_the_browser(server: &Server) -> Vec<(String, f64, f64, f64, Value)> {
+    use std::time::Instant;
+    let client = support::Client::new(server);
+    let (id, _) = client.open_bundled("paper");
+    let mut events = client.events(&id);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        while let Some((name, _)) = events.next() {
+            if name == "snapshot" && tx.send(Instant::now()).is_err() {
+                break;
+            }
+        }
+    });
+    // The stream's first snapshot, if it sends one on connecting.
+    std::thread::sleep(Duration::from_millis(200));
+    while rx.try_recv().is_ok() {}
+    [("start", "west-office"), ("hall-w", "start")]
+        .iter()
+        .enumerate()
+        .map(|(k, (from, to))| {
+            let t0 = Instant::now();
+            let response = client.advise(&id, from, to);
+            let answered = t0.elapsed().as_secs_f64() * 1e3;
+            assert_eq!(response.status, 200, "{}", response.text());
+            let event = rx
+                .recv_timeout(Duration::from_secs(10))
+                .expect("the advice's snapshot on the event stream");
+            let event_ms = event.duration_since(t0).as_secs_f64() * 1e3;
+            let split = serde_json::json!({
+                "server": response.header("server-timing"),
+                "bytes": response.body.len(),
+            });
+            (
+                format!("outside the browser: pair {from} → {to} ({})", k + 1),
+                event_ms,
+                answered,
+                f64::NAN,
+                split,
+            )
+        })
+        .collect()
 }
 
 /// A 500×500 grid (100 maps of 50×50, 2×2 pillars every 10 cells) with ten
