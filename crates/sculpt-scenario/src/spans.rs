@@ -532,7 +532,62 @@ S(
         let spans = Spans::parse("X(\n  l: L(max: -3, y: 2),\n)");
         assert_eq!(spans.path_at(2, 14), Some("l.max"));
         assert_eq!(spans.path_at(2, 7), Some("l"));
+        // Just past a value (the comma after `-3`) is its parent's.
+        assert_eq!(spans.path_at(2, 15), Some("l"));
         assert_eq!(spans.path_at(1, 1), None);
+    }
+
+    /// `(kind, text)` of every token of `text`.
+    fn tokens(text: &str) -> Vec<(Kind, &str)> {
+        tokenize(text)
+            .into_iter()
+            .map(|t| (t.kind, &text[t.start..t.end]))
+            .collect()
+    }
+
+    /// Every kind of token at its exact extent, as RON reads it: an
+    /// attribute and a nested block comment on the line of a value, raw
+    /// identifiers (`r#type`) beside a plain `r`, byte and raw strings (with
+    /// and without `#`, an inner quote followed by too few), chars with an
+    /// escape, `_`-names, a non-ASCII character skipped whole, numbers.
+    #[test]
+    fn tokens_end_where_ron_ends_them() {
+        use Kind::{Ident as I, Literal as L, Punct as P};
+        let text = r###"#![enable(x)] /* a /* b */ c */ (r#type: b"q\"", r"x", br#"y"#, r##"a"#b"##, 'c', '\'', _u: é-1.5e-3, r: 1) // end"###;
+        assert_eq!(
+            tokens(text),
+            [
+                (P(b'('), "("),
+                (I, "r#type"),
+                (P(b':'), ":"),
+                (L, r#"b"q\"""#),
+                (P(b','), ","),
+                (L, r#"r"x""#),
+                (P(b','), ","),
+                (L, r##"br#"y"#"##),
+                (P(b','), ","),
+                (L, r###"r##"a"#b"##"###),
+                (P(b','), ","),
+                (L, "'c'"),
+                (P(b','), ","),
+                (L, r"'\''"),
+                (P(b','), ","),
+                (I, "_u"),
+                (P(b':'), ":"),
+                (L, "-1.5e-3"),
+                (P(b','), ","),
+                (I, "r"),
+                (P(b':'), ":"),
+                (L, "1"),
+                (P(b')'), ")"),
+            ]
+        );
+        // A lone `/` or `#` is skipped, not read as a comment or attribute.
+        assert_eq!(tokens("a / # b"), [(I, "a"), (I, "b")]);
+        // A char left open ends at its line.
+        assert_eq!(tokens("'a\nb"), [(L, "'a"), (I, "b")]);
+        // A raw string left open, its last quote followed by too few `#`.
+        assert_eq!(tokens("x r##\"a\"#"), [(I, "x"), (L, "r##\"a\"#")]);
     }
 
     #[test]
