@@ -590,6 +590,37 @@ S(
         assert_eq!(tokens("x r##\"a\"#"), [(I, "x"), (L, "r##\"a\"#")]);
     }
 
+    /// A decimal's exponent keeps its sign; a hexadecimal number has no
+    /// exponent, so a sign after its `E` starts the next number.
+    #[test]
+    fn numbers_end_at_their_last_digit() {
+        use Kind::Literal as L;
+        assert_eq!(tokens("0.5e-3 1E+2"), [(L, "0.5e-3"), (L, "1E+2")]);
+        assert_eq!(tokens("0x1E-2"), [(L, "0x1E"), (L, "-2")]);
+    }
+
+    /// Lists, groups and maps nested past the limit record exactly the
+    /// values at depths 0 to `MAX_DEPTH`, and stop.
+    #[test]
+    fn nesting_stops_at_the_depth_limit() {
+        for open in ["[", "(", "{\"k\": "] {
+            let text = open.repeat(1000);
+            assert_eq!(Spans::parse(&text).entries.len(), MAX_DEPTH + 1, "{open}");
+        }
+    }
+
+    /// A map key without its `:` ends the walk: nothing after it is a value
+    /// (the key read is left unnamed, where no lookup by path finds it).
+    #[test]
+    fn a_map_key_needs_its_colon() {
+        assert_eq!(
+            places("{\"a\" 1}"),
+            [(String::new(), 1, 1), (String::new(), 1, 2)]
+        );
+        assert_eq!(Spans::parse("{\"a\" 1}").path_at(1, 7), None);
+        assert_eq!(places("{\"a\": 1}").len(), 2);
+    }
+
     #[test]
     fn bad_text_never_panics() {
         for text in [
