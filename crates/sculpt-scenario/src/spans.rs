@@ -586,6 +586,9 @@ S(
         assert_eq!(tokens("a / # b"), [(I, "a"), (I, "b")]);
         // A char left open ends at its line.
         assert_eq!(tokens("'a\nb"), [(L, "'a"), (I, "b")]);
+        // A raw string at the very start, more `#` than characters before
+        // its quote.
+        assert_eq!(tokens("r##\"a\"##"), [(L, "r##\"a\"##")]);
         // A raw string left open, its last quote followed by too few `#`.
         assert_eq!(tokens("x r##\"a\"#"), [(I, "x"), (L, "r##\"a\"#")]);
     }
@@ -607,6 +610,9 @@ S(
             let text = open.repeat(1000);
             assert_eq!(Spans::parse(&text).entries.len(), MAX_DEPTH + 1, "{open}");
         }
+        // A map's key is one level down too, however deep it nests.
+        let text = format!("{{{}", "[".repeat(1000));
+        assert_eq!(Spans::parse(&text).entries.len(), MAX_DEPTH + 1);
     }
 
     /// A map key without its `:` ends the walk: nothing after it is a value
