@@ -516,52 +516,70 @@ fn a1_row(a1: &Result<Value, String>) -> String {
 }
 
 /// Where each advice gesture's latency went, as the page split it
-/// (`split` in the browser test's rows; none for rows without it).
+/// (`split` in the browser test's rows; none for rows without it): the
+/// real drags, the same drags dispatched by the page's own script, the
+/// same requests from the page with no gesture, and from a plain HTTP
+/// client.
 fn a1_splits(rows: &Value) -> Vec<String> {
     let ms = |v: &Value, k: &str| v[k].as_f64().map_or("?".to_string(), |x| format!("{x:.1}"));
-    rows.as_array()
+    let named = |prefix: &'static str| {
+        rows.as_array()
+            .into_iter()
+            .flatten()
+            .filter(move |r| r["gesture"].as_str().is_some_and(|g| g.starts_with(prefix)))
+    };
+    let split = |r: &Value| {
+        let s = &r["split"];
+        format!(
+            "A1 split, {}: gesture to request {} ms, server {} ms, the server's answer to its headers on the page {} ms, \
+             gesture to the snapshot on the page {} ms (from the {}), parse {} ms, wait {} ms, redraw {} ms",
+            r["gesture"].as_str().unwrap_or("?"),
+            ms(s, "send"),
+            ms(s, "server"),
+            ms(s, "answer"),
+            ms(s, "arrive"),
+            match s["source"].as_str() {
+                Some("event") => "event stream",
+                Some("response") => "response",
+                _ => "?",
+            },
+            ms(s, "parse"),
+            ms(s, "wait"),
+            ms(s, "draw"),
+        )
+    };
+    let with_split = |r: &&Value| r["split"]["source"].is_string();
+    let drags = rows
+        .as_array()
         .into_iter()
         .flatten()
         .filter(|r| r["gesture"].as_str().is_some_and(|g| g.contains("advice")))
-        .filter(|r| r["split"]["source"].is_string())
-        .map(|r| {
-            let s = &r["split"];
-            format!(
-                "A1 split, {}: gesture to request {} ms, server {} ms, the server's answer to its headers on the page {} ms, \
-                 gesture to the snapshot on the page {} ms (from the {}), parse {} ms, wait {} ms, redraw {} ms",
-                r["gesture"].as_str().unwrap_or("?"),
-                ms(s, "send"),
-                ms(s, "server"),
-                ms(s, "answer"),
-                ms(s, "arrive"),
-                match s["source"].as_str() {
-                    Some("event") => "event stream",
-                    Some("response") => "response",
-                    _ => "?",
-                },
-                ms(s, "parse"),
-                ms(s, "wait"),
-                ms(s, "draw"),
-            )
-        })
-        .chain(
-            rows.as_array()
-                .into_iter()
-                .flatten()
-                .filter(|r| {
-                    r["gesture"]
-                        .as_str()
-                        .is_some_and(|g| g.starts_with("outside the browser"))
-                })
-                .map(|r| {
-                    format!(
-                        "A1 {}: the snapshot's event after {} ms, the whole response after {} ms (a plain HTTP client on the same server)",
-                        r["gesture"].as_str().unwrap_or("?"),
-                        ms(r, "latency_ms"),
-                        ms(r, "request_ms"),
-                    )
-                }),
+        .filter(with_split)
+        .map(split);
+    let dispatched = named("dispatched in the page")
+        .filter(with_split)
+        .map(split);
+    let no_gesture = named("in the page, no gesture").map(|r| {
+        format!(
+            "A1 {}: the answer's headers after {} ms (server {} ms, the server's answer to its headers {} ms)",
+            r["gesture"].as_str().unwrap_or("?"),
+            ms(r, "latency_ms"),
+            ms(&r["split"], "server"),
+            ms(&r["split"], "answer"),
         )
+    });
+    let outside = named("outside the browser").map(|r| {
+        format!(
+            "A1 {}: the snapshot's event after {} ms, the whole response after {} ms (a plain HTTP client on the same server)",
+            r["gesture"].as_str().unwrap_or("?"),
+            ms(r, "latency_ms"),
+            ms(r, "request_ms"),
+        )
+    });
+    drags
+        .chain(dispatched)
+        .chain(no_gesture)
+        .chain(outside)
         .collect()
 }
 
@@ -646,7 +664,12 @@ mod tests {
                             {"gesture": "Undo button", "latency_ms": 99.0},
                             {"gesture": "outside the browser: pair a → b (1)", "latency_ms": 1.25, "request_ms": 2.0,
                              "split": {"bytes": 10}},
-                            {"gesture": "drag b → c (advice 2)", "latency_ms": 16.5}]),
+                            {"gesture": "drag b → c (advice 2)", "latency_ms": 16.5},
+                            {"gesture": "dispatched in the page: pair a → b (1)", "latency_ms": 7.0,
+                             "split": {"source": "response", "send": 0.5, "server": 0.5, "answer": 1.5,
+                                       "arrive": 3.0, "parse": 0.25, "wait": 0.0, "draw": 3.5}},
+                            {"gesture": "in the page, no gesture: pair a → b (1)", "latency_ms": 2.5,
+                             "request_ms": 2.75, "split": {"server": 0.75, "answer": 1.25}}]),
         );
         let t = table(&dir, &side, &peers, &a1, false);
         let row = |id: &str| {
@@ -691,7 +714,24 @@ mod tests {
                 "A1 split, drag a → b (advice 1): gesture to request 1.0 ms, server 0.5 ms, \
                  the server's answer to its headers on the page 9.0 ms, gesture to the snapshot \
                  on the page 10.5 ms (from the event stream), parse 0.2 ms, wait 0.0 ms, redraw 4.0 ms"
-            ) && t.matches("A1 split").count() == 1,
+            ) && t.matches("A1 split").count() == 2,
+            "{t}"
+        );
+        // The same drag dispatched by the page's script, and the page's
+        // request with no gesture.
+        assert!(
+            t.contains(
+                "A1 split, dispatched in the page: pair a → b (1): gesture to request 0.5 ms, server 0.5 ms, \
+                 the server's answer to its headers on the page 1.5 ms, gesture to the snapshot \
+                 on the page 3.0 ms (from the response), parse 0.2 ms, wait 0.0 ms, redraw 3.5 ms"
+            ),
+            "{t}"
+        );
+        assert!(
+            t.contains(
+                "A1 in the page, no gesture: pair a → b (1): the answer's headers after 2.5 ms \
+                 (server 0.8 ms, the server's answer to its headers 1.2 ms)"
+            ),
             "{t}"
         );
         assert!(

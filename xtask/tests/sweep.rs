@@ -173,7 +173,20 @@ fn a_shard_killed_mid_way_leaves_whole_records_and_a_rerun_completes_it() {
         .spawn()
         .unwrap();
     let t = Instant::now();
-    while records(&out).len() < 20 {
+    // Records only: a temporary file being written (`.tmp-…`, one per
+    // job) is not one yet, and a kill leaves it out of the count.
+    let recorded = |dir: &Path| {
+        records(dir)
+            .iter()
+            .filter(|p| {
+                !p.file_name()
+                    .unwrap()
+                    .to_string_lossy()
+                    .starts_with(".tmp-")
+            })
+            .count()
+    };
+    while recorded(&out) < 20 {
         assert!(
             t.elapsed() < Duration::from_secs(120),
             "no records after 2 minutes"

@@ -7,6 +7,10 @@
 //! (a) → (b) → (c) drawn, the neutralised pair and the inspector, undo and
 //! redo by button and keyboard, the saved scenario (replayed to the route
 //! on screen) and a refusal; every click→redraw latency is at most 100 ms.
+//! It then splits the drags' latency further: the same drags dispatched by
+//! the page's own script (no WebDriver input), the same requests sent by
+//! the page with no gesture, and by a plain HTTP client (no browser), all
+//! written to `target/advisor-latency/paper.json` for bench-compare's A1.
 //! `thousand_via_points` loads a generated world of over a thousand
 //! via-points through the page's file input and gives one click and one
 //! drag, each within 1000 ms, and a hovered via-point's name.
@@ -341,8 +345,88 @@ fn paper_advice_by_drag_undo_redo_and_save() {
         message.trim()
     ));
     say(&format!("screenshots: {}", shots.display()));
+    latencies.0.extend(in_the_page(&browser, &server));
     latencies.0.extend(outside_the_browser(&server));
     latencies.check("paper", PAPER_LIMIT_MS);
+}
+
+/// The two pieces of advice again in the browser, with WebDriver's input
+/// out of the way, to split the drags' latency further (bench-compare's A1
+/// notes): on a fresh paper page, each drag dispatched by the page's own
+/// script as pointer events (the same handlers, the same request, the same
+/// redraw, timed from the pointerup event as a real drag is), rows named
+/// "dispatched in the page"; then, on another fresh session that no page
+/// shows, the same requests sent by the page's `timedApi` with no gesture
+/// and no redraw, rows named "in the page, no gesture" (the time to the
+/// answer's headers, and the server's answer to them).
+fn in_the_page(browser: &Browser, server: &Server) -> Vec<(String, f64, f64, f64, Value)> {
+    const ADVICE: [(&str, &str, &str); 2] = [
+        ("start", "west-office", ROUTE_B),
+        ("hall-w", "start", ROUTE_C),
+    ];
+    let short = Duration::from_secs(10);
+    browser.goto(&server.url()).expect("the page loads again");
+    let mut after = wait_route(browser, Some(ROUTE_A), -1, false, Duration::from_secs(30)).revision;
+    let mut rows = Vec::new();
+    for (k, (from, to, route)) in ADVICE.iter().enumerate() {
+        browser
+            .script(
+                "const [from, to] = arguments;
+                 const circle = (n) => document.querySelector(`[data-via-point=\"${n}\"]`);
+                 const at = (e) => { const r = e.getBoundingClientRect();
+                                     return { clientX: r.left + r.width / 2, clientY: r.top + r.height / 2 }; };
+                 const map = document.getElementById('map');
+                 const pointer = { bubbles: true, cancelable: true, pointerId: 1, pointerType: 'mouse',
+                                   isPrimary: true, button: 0, buttons: 1 };
+                 const [a, b] = [at(circle(from)), at(circle(to))];
+                 circle(from).dispatchEvent(new PointerEvent('pointerdown', { ...pointer, ...a }));
+                 map.dispatchEvent(new PointerEvent('pointermove', { ...pointer, ...b }));
+                 map.dispatchEvent(new PointerEvent('pointerup', { ...pointer, buttons: 0, ...b }));
+                 return true;",
+                vec![Value::from(*from), Value::from(*to)],
+            )
+            .expect("the dispatched drag");
+        let drawn = wait_route(browser, Some(route), after as i64, true, short);
+        after = drawn.revision;
+        rows.push((
+            format!("dispatched in the page: pair {from} → {to} ({})", k + 1),
+            drawn.latency_ms.expect("a latency"),
+            drawn.request_ms.unwrap_or(f64::NAN),
+            drawn.draw_ms.unwrap_or(f64::NAN),
+            drawn.split,
+        ));
+    }
+    let timed = browser
+        .script(
+            "return (async () => {
+               const { timedApi } = await import('/api.js');
+               const id = (await timedApi('POST', '/api/sessions', { bundled: 'paper' })).data.id;
+               const rows = [];
+               for (const pair of arguments[0]) {
+                 const t = performance.now();
+                 const { timing } = await timedApi('POST', `/api/sessions/${id}/advice?world=false`, { pair });
+                 rows.push({ headers: timing.headersAt - t, parsed: timing.parsedAt - t, server: timing.serverMs,
+                             answer: timing.sentAt === null ? null : timing.headersAt - timing.sentAt });
+               }
+               return rows;
+             })();",
+            vec![serde_json::json!(ADVICE.map(|(from, to, _)| [from, to]))],
+        )
+        .expect("the page's own requests");
+    for (k, ((from, to, _), t)) in ADVICE
+        .iter()
+        .zip(timed.as_array().expect("rows"))
+        .enumerate()
+    {
+        rows.push((
+            format!("in the page, no gesture: pair {from} → {to} ({})", k + 1),
+            t["headers"].as_f64().expect("headers"),
+            t["parsed"].as_f64().expect("parsed"),
+            f64::NAN,
+            t.clone(),
+        ));
+    }
+    rows
 }
 
 /// The same two pieces of advice on a fresh paper session of the same
