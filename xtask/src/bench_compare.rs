@@ -531,9 +531,10 @@ fn a1_splits(rows: &Value) -> Vec<String> {
     let split = |r: &Value| {
         let s = &r["split"];
         format!(
-            "A1 split, {}: gesture to request {} ms, server {} ms, the server's answer to its headers on the page {} ms, \
+            "A1 split, {}: {} ms in all; gesture to request {} ms, server {} ms, the server's answer to its headers on the page {} ms, \
              gesture to the snapshot on the page {} ms (from the {}), parse {} ms, wait {} ms, redraw {} ms",
             r["gesture"].as_str().unwrap_or("?"),
+            ms(r, "latency_ms"),
             ms(s, "send"),
             ms(s, "server"),
             ms(s, "answer"),
@@ -711,7 +712,7 @@ mod tests {
         // The split of the one gesture that has one, in its words.
         assert!(
             t.contains(
-                "A1 split, drag a → b (advice 1): gesture to request 1.0 ms, server 0.5 ms, \
+                "A1 split, drag a → b (advice 1): 15.0 ms in all; gesture to request 1.0 ms, server 0.5 ms, \
                  the server's answer to its headers on the page 9.0 ms, gesture to the snapshot \
                  on the page 10.5 ms (from the event stream), parse 0.2 ms, wait 0.0 ms, redraw 4.0 ms"
             ) && t.matches("A1 split").count() == 2,
@@ -721,7 +722,7 @@ mod tests {
         // request with no gesture.
         assert!(
             t.contains(
-                "A1 split, dispatched in the page: pair a → b (1): gesture to request 0.5 ms, server 0.5 ms, \
+                "A1 split, dispatched in the page: pair a → b (1): 7.0 ms in all; gesture to request 0.5 ms, server 0.5 ms, \
                  the server's answer to its headers on the page 1.5 ms, gesture to the snapshot \
                  on the page 3.0 ms (from the response), parse 0.2 ms, wait 0.0 ms, redraw 3.5 ms"
             ),
