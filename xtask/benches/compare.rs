@@ -262,7 +262,14 @@ fn h2_breakdown(g: &Grid, goal: Cell) -> Value {
     let (seq, two) = (factor(Par::Seq), factor(Par::rayon(2)));
     let solver = DirectSolver::with_symbolic(Arc::clone(&sym), g, Par::Seq).unwrap();
     let field = median(|| timed(&mut || drop(black_box(solver.fields(&[goal]).unwrap()))));
+    drop(solver);
+    // What H2 times: DirectSolver::new factors a map this large in two
+    // halves at once.
+    let split_s = median(|| timed(&mut || drop(black_box(DirectSolver::new(g).unwrap()))));
+    let split = DirectSolver::new(g).unwrap();
+    let split_field_s = median(|| timed(&mut || drop(black_box(split.fields(&[goal]).unwrap()))));
     json!({
+        "split_s": split_s, "split_field_s": split_field_s,
         "analysis_s": analysis, "factorization_s": seq, "factorization_rayon2_s": two,
         "field_s": field, "factor_flops": sym.factor_flops(), "factor_entries": sym.factor_len(),
         "dense_flops_per_s": dense_rate(),

@@ -367,9 +367,10 @@ fn breakdown(dir: &Path, side: &Value) -> Vec<String> {
         let num = |k: &str| h2[k].as_f64().unwrap_or(f64::NAN);
         let (flops, dense) = (num("factor_flops"), num("dense_flops_per_s"));
         out.push(format!(
-            "H2 breakdown (median of 3 runs each): symbolic analysis {}, numeric factorization {} ({:.1} Gflop, {:.1} Gflop/s, \
+            "H2 breakdown (median of 3 runs each): as one factorization, symbolic analysis {}, numeric factorization {} ({:.1} Gflop, {:.1} Gflop/s, \
              {:.0} % of this core's dense rate; at the full rate it would take {}), one field {}; \
-             faer's factorization with Par::rayon(2) {} (it parallelises inside each supernode, not across them)",
+             faer's factorization with Par::rayon(2) {} (it parallelises inside each supernode, not across them); \
+             in two halves at once (what H2 measures), analysis and factorization {}, one field {}",
             time(num("analysis_s")),
             time(f),
             flops / 1e9,
@@ -378,6 +379,8 @@ fn breakdown(dir: &Path, side: &Value) -> Vec<String> {
             time(flops / dense),
             time(num("field_s")),
             time(num("factorization_rayon2_s")),
+            time(num("split_s")),
+            time(num("split_field_s")),
         ));
     }
     for id in ["W1", "W2"] {
@@ -652,7 +655,8 @@ mod tests {
             "W2": {"peak_resident_bytes": 2.1e9, "label": "r", "maps": 1, "via_points": 2, "controllers": 3,
                    "field_count": 7, "field_bytes": 1.5e9, "path_bytes": 2.5e8, "grid_bytes": 4e7},
             "H2 breakdown": {"analysis_s": 0.25, "factorization_s": 2.0, "factorization_rayon2_s": 2.5,
-                             "field_s": 0.125, "factor_flops": 4e10, "dense_flops_per_s": 4e10},
+                             "field_s": 0.125, "factor_flops": 4e10, "dense_flops_per_s": 4e10,
+                             "split_s": 1.125, "split_field_s": 0.0625},
         });
         // H1: 5 ms / 0.5 ms = 10×, just at its goal; H2: 2.9 s / 1 s
         // below 3×; Q1 120 ms / 10 ms = 12×.
@@ -756,7 +760,9 @@ mod tests {
             t.contains(
                 "symbolic analysis 250.00 ms, numeric factorization 2.00 s (40.0 Gflop, 20.0 Gflop/s, \
                  50 % of this core's dense rate; at the full rate it would take 1.00 s), one field 125.00 ms; \
-                 faer's factorization with Par::rayon(2) 2.50 s"
+                 faer's factorization with Par::rayon(2) 2.50 s (it parallelises inside each supernode, \
+                 not across them); in two halves at once (what H2 measures), analysis and factorization \
+                 1.12 s, one field 62.50 ms"
             ),
             "{t}"
         );

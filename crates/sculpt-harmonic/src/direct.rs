@@ -25,6 +25,18 @@
 //! `Σⱼ wⱼ G_{gⱼ}(gₖ) = 1` for every goal `gₖ` (a principal submatrix of
 //! `A⁻¹`, so symmetric positive definite).
 //!
+//! # Large maps
+//!
+//! A map of at least 250,000 cells is factored in two halves at once
+//! (`DirectSolver::new` and `with_par`; `split.rs`): the two halves
+//! that the nested dissection's first separator divides, each with the
+//! separator, on two rayon threads, and the separator's Schur complement
+//! densely. It is the same factor in the same elimination order, its
+//! separator block summed in another order: ψ equals the single
+//! factorization's to 1e-14 relative, cell by cell (tested on a 560×450 map
+//! down to ψ ≈ 1e-55). Worlds' 50×50 maps and `with_symbolic` always use
+//! one factorization.
+//!
 //! # Accuracy
 //!
 //! The Cholesky factor `L` of an M-matrix has non-positive off-diagonal
@@ -56,6 +68,7 @@ use rayon::prelude::*;
 use sculpt_grid::{Cell, Components, Grid};
 
 use crate::ordering::nested_dissection;
+use crate::split::{SPLIT_CELLS, SplitFactor};
 use crate::{Field, GoalSet, HarmonicError, HarmonicSolver};
 
 /// The symbolic Cholesky factorization of the 5-point pattern of one map
@@ -88,13 +101,24 @@ pub struct GridSymbolic {
 impl GridSymbolic {
     /// Analyses the pattern of a `rows × cols` map.
     pub fn new(rows: usize, cols: usize) -> Result<GridSymbolic, HarmonicError> {
-        let n = rows
-            .checked_mul(cols)
-            .filter(|&n| n > 0 && n < (i32::MAX as usize) / 4);
-        let n = n.ok_or(HarmonicError::TooLarge {
-            cells: rows.saturating_mul(cols),
-        })?;
-        let fwd = nested_dissection(rows, cols);
+        rows.checked_mul(cols)
+            .filter(|&n| n > 0 && n < (i32::MAX as usize) / 4)
+            .ok_or(HarmonicError::TooLarge {
+                cells: rows.saturating_mul(cols),
+            })?;
+        GridSymbolic::with_order(rows, cols, nested_dissection(rows, cols))
+    }
+
+    /// Analyses the pattern of a `rows × cols` map eliminated in the order
+    /// `fwd` (`fwd[k]`: the row-major cell eliminated `k`-th; a
+    /// permutation of the cells, which the caller guarantees).
+    pub(crate) fn with_order(
+        rows: usize,
+        cols: usize,
+        fwd: Vec<u32>,
+    ) -> Result<GridSymbolic, HarmonicError> {
+        let n = fwd.len();
+        debug_assert_eq!(n, rows * cols);
         let mut inv = vec![0u32; n];
         for (k, &i) in fwd.iter().enumerate() {
             inv[i as usize] = k as u32;
@@ -206,6 +230,32 @@ impl GridSymbolic {
         &self.symbolic
     }
 
+    /// The numeric factorization `P A Pᵀ = L Lᵀ` of `grid` (of this
+    /// analysis' shape): `L`'s values, using `par` inside faer.
+    pub(crate) fn factor(&self, grid: &Grid, par: Par) -> Result<Vec<f64>, HarmonicError> {
+        let n = grid.len();
+        let values = self.values(grid);
+        let pattern =
+            SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+        let a = SparseColMatRef::new(pattern, &values);
+        let mut l_values = vec![0.0f64; self.symbolic.len_val()];
+        let params: Spec<LltParams, f64> = Default::default();
+        let mut mem = MemBuffer::new(
+            self.symbolic
+                .factorize_numeric_llt_scratch::<f64>(par, params),
+        );
+        self.symbolic.factorize_numeric_llt(
+            &mut l_values,
+            a,
+            Side::Lower,
+            Default::default(),
+            par,
+            MemStack::new(&mut mem),
+            params,
+        )?;
+        Ok(l_values)
+    }
+
     /// The values of `P A Pᵀ` for `grid`, in the shared pattern: 4 on a free
     /// cell's diagonal and −1 to each free orthogonal neighbour; 1 on an
     /// obstacle's diagonal and 0 to its neighbours.
@@ -311,13 +361,24 @@ fn permuted_lower_pattern(
 pub struct DirectSolver {
     grid: Arc<Grid>,
     components: Arc<OnceLock<Components>>,
-    symbolic: Arc<GridSymbolic>,
-    l_values: Vec<f64>,
+    factor: Factor,
     par: Par,
 }
 
+/// A map's Cholesky factor: one (sharing an analysis of its shape), or a
+/// large map's two halves factored at once (`split.rs`).
+#[derive(Debug)]
+enum Factor {
+    Whole {
+        symbolic: Arc<GridSymbolic>,
+        l_values: Vec<f64>,
+    },
+    Split(Box<SplitFactor>),
+}
+
 impl DirectSolver {
-    /// Analyses and factors `grid`, sequentially (`Par::Seq`).
+    /// Analyses and factors `grid`, sequentially (`Par::Seq`) but for a
+    /// large map's two halves (see [`DirectSolver::with_par`]).
     ///
     /// Complexity: `O(n log n)` memory and `O(n^{3/2})` flops for an
     /// `n`-cell map.
@@ -327,10 +388,23 @@ impl DirectSolver {
 
     /// Analyses and factors `grid` using `par` inside faer. `Par::Seq` is
     /// the default and, on the 2-core machines this crate is benchmarked on,
-    /// also the fastest even at 1000×1000 cells (`Par::rayon(2)` measured
-    /// 1.5× slower); parallelise across maps instead
-    /// ([`DirectSolver::factor_all`]).
+    /// also the fastest (faer's `Par::rayon(2)` splits each dense block, not
+    /// the elimination tree: measured no faster at 1000×1000 cells);
+    /// parallelise across maps instead ([`DirectSolver::factor_all`]).
+    ///
+    /// A map of at least 250,000 cells (and 3 each way) is factored in two
+    /// halves at once on rayon's pool whatever `par` is (the module docs,
+    /// "Large maps"): 1.85 s → 1.19 s for 1000×1000 cells on 2 cores. The
+    /// result does not depend on the number of threads.
     pub fn with_par(grid: &Grid, par: Par) -> Result<DirectSolver, HarmonicError> {
+        if grid.len() >= SPLIT_CELLS && grid.rows().min(grid.cols()) >= 3 {
+            return Ok(DirectSolver {
+                grid: Arc::new(grid.clone()),
+                components: Arc::new(OnceLock::new()),
+                factor: Factor::Split(Box::new(SplitFactor::new(grid)?)),
+                par,
+            });
+        }
         let symbolic = Arc::new(GridSymbolic::new(grid.rows(), grid.cols())?);
         DirectSolver::with_symbolic(symbolic, grid, par)
     }
@@ -350,37 +424,15 @@ impl DirectSolver {
             (grid.rows(), grid.cols()),
             "GridSymbolic made for another map shape"
         );
-        let n = grid.len();
-        let values = symbolic.values(grid);
-        let pattern =
-            SymbolicSparseColMatRef::new_checked(n, n, &symbolic.col_ptr, None, &symbolic.row_idx);
-        let a = SparseColMatRef::new(pattern, &values);
-        let factorize = || -> Result<Vec<f64>, HarmonicError> {
-            let mut l_values = vec![0.0f64; symbolic.symbolic.len_val()];
-            let params: Spec<LltParams, f64> = Default::default();
-            let mut mem = MemBuffer::new(
-                symbolic
-                    .symbolic
-                    .factorize_numeric_llt_scratch::<f64>(par, params),
-            );
-            symbolic.symbolic.factorize_numeric_llt(
-                &mut l_values,
-                a,
-                Side::Lower,
-                Default::default(),
-                par,
-                MemStack::new(&mut mem),
-                params,
-            )?;
-            Ok(l_values)
-        };
-        let l_values = factorize();
+        let l_values = symbolic.factor(grid, par);
         Ok(DirectSolver {
             grid: Arc::new(grid.clone()),
             // Labelled when a controller first asks for reachability.
             components: Arc::new(OnceLock::new()),
-            symbolic,
-            l_values: l_values?,
+            factor: Factor::Whole {
+                symbolic,
+                l_values: l_values?,
+            },
             par,
         })
     }
@@ -429,16 +481,26 @@ impl DirectSolver {
     ///
     /// Returns one vector per goal, in the map's row-major cell order.
     fn greens(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
+        let (symbolic, l_values) = match &self.factor {
+            Factor::Whole { symbolic, l_values } => (symbolic, l_values),
+            Factor::Split(split) => {
+                let cells: Vec<usize> = goals
+                    .iter()
+                    .map(|&g| self.grid.index(g).expect("goals are validated").get())
+                    .collect();
+                return split.greens(&cells);
+            }
+        };
         let n = self.grid.len();
         let k = goals.len();
-        let sym = &self.symbolic.symbolic;
+        let sym = &symbolic.symbolic;
         let SymbolicCholeskyRaw::Supernodal(sn) = sym.raw() else {
             // Not reached (the analysis forces a supernodal factor), but a
             // plain solve is always correct.
-            return self.greens_plain(goals);
+            return self.greens_plain(symbolic, l_values, goals);
         };
-        let inv = &self.symbolic.inv;
-        let l = SupernodalLltRef::new(sn, &self.l_values);
+        let inv = &symbolic.inv;
+        let l = SupernodalLltRef::new(sn, l_values);
         // x in the permuted order, row-major (n × k): measured faster than
         // column-major for the many small supernodes of a 50×50 map.
         let mut x = vec![0.0f64; n * k];
@@ -446,7 +508,7 @@ impl DirectSolver {
         for (j, &g) in goals.iter().enumerate() {
             let p = inv[self.grid.index(g).expect("goals are validated").get()] as usize;
             x[p * k + j] = 1.0;
-            self.forward_path(l, &mut x, k, j, p, &mut tmp);
+            self.forward_path(symbolic, l, &mut x, k, j, p, &mut tmp);
         }
         self.back_solve(l, &mut x, k, &mut tmp);
         // Back to the map's row-major cell order, one vector per goal.
@@ -455,19 +517,30 @@ impl DirectSolver {
             .collect()
     }
 
+    /// [`DirectSolver::greens`], for the split factor's tests.
+    #[cfg(test)]
+    pub(crate) fn greens_for_tests(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
+        self.greens(goals)
+    }
+
     /// [`DirectSolver::greens`] with faer's solve of the whole factor, for a
     /// simplicial factor.
-    fn greens_plain(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
+    fn greens_plain(
+        &self,
+        symbolic: &GridSymbolic,
+        l_values: &[f64],
+        goals: &[Cell],
+    ) -> Vec<Vec<f64>> {
         let n = self.grid.len();
         let k = goals.len();
-        let sym = &self.symbolic.symbolic;
-        let (_, inv) = self.symbolic.order();
+        let sym = &symbolic.symbolic;
+        let (_, inv) = symbolic.order();
         let mut rhs = Mat::<f64>::zeros(n, k);
         for (j, &g) in goals.iter().enumerate() {
             let i = self.grid.index(g).expect("goals are validated").get();
             rhs[(inv[i] as usize, j)] = 1.0;
         }
-        let llt = LltRef::new(sym, &self.l_values);
+        let llt = LltRef::new(sym, l_values);
         let mut mem = MemBuffer::new(sym.solve_in_place_scratch::<f64>(k, self.par));
         llt.solve_in_place_with_conj(Conj::No, rhs.as_mut(), self.par, MemStack::new(&mut mem));
         (0..k)
@@ -479,8 +552,10 @@ impl DirectSolver {
     /// columns, in the permuted order), which holds `e_p`: supernode by
     /// supernode along the path from `p`'s supernode to the root. `tmp` is
     /// scratch.
+    #[allow(clippy::too_many_arguments)]
     fn forward_path(
         &self,
+        symbolic: &GridSymbolic,
         l: SupernodalLltRef<'_, u32, f64>,
         x: &mut [f64],
         k: usize,
@@ -490,7 +565,7 @@ impl DirectSolver {
     ) {
         let n = self.grid.len();
         let par = self.par;
-        let mut s = self.symbolic.super_of[p] as usize;
+        let mut s = symbolic.super_of[p] as usize;
         loop {
             let node = l.supernode(s);
             let (start, pattern, val) = (node.start(), node.pattern(), node.val());
@@ -511,7 +586,7 @@ impl DirectSolver {
                 }
             }
             match pattern.first() {
-                Some(&parent_row) => s = self.symbolic.super_of[parent_row as usize] as usize,
+                Some(&parent_row) => s = symbolic.super_of[parent_row as usize] as usize,
                 None => break,
             }
         }

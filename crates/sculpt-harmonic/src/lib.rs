@@ -81,6 +81,7 @@ mod field;
 mod ordering;
 pub mod phi_form;
 mod sor;
+mod split;
 
 pub use crate::descent::{GridPath, SmoothParams, SmoothPath};
 pub use crate::direct::{DirectSolver, GridSymbolic};

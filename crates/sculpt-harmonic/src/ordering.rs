@@ -23,8 +23,16 @@ pub(crate) fn nested_dissection(rows: usize, cols: usize) -> Vec<u32> {
     order
 }
 
-/// Orders the rectangle `[r0, r1) × [c0, c1)` of a grid with `cols` columns.
-fn dissect(order: &mut Vec<u32>, cols: usize, r0: usize, r1: usize, c0: usize, c1: usize) {
+/// Orders the rectangle `[r0, r1) × [c0, c1)` of a grid with `cols` columns,
+/// appending to `order`.
+pub(crate) fn dissect(
+    order: &mut Vec<u32>,
+    cols: usize,
+    r0: usize,
+    r1: usize,
+    c0: usize,
+    c1: usize,
+) {
     let (h, w) = (r1 - r0, c1 - c0);
     if h == 0 || w == 0 {
         return;
