@@ -28,7 +28,7 @@ use faer::linalg::triangular_solve::{
 use faer::prelude::{Reborrow, ReborrowMut};
 use faer::sparse::linalg::cholesky::SymbolicCholeskyRaw;
 use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
-use faer::{Accum, Mat, MatMut, Par, Side};
+use faer::{Accum, Mat, MatMut, MatRef, Par, Side};
 use sculpt_grid::{Cell, Grid};
 
 use crate::HarmonicError;
@@ -299,6 +299,30 @@ impl Part {
         block
     }
 
+    /// Supernode `sn`'s columns of the half (`None` when it holds none):
+    /// from `b`, `c` of them, the triangle on them and the block below it.
+    fn half_columns<'a>(
+        &self,
+        l: SupernodalLltRef<'a, u32, f64>,
+        sn: usize,
+    ) -> Option<HalfColumns<'a>> {
+        let node = l.supernode(sn);
+        let (b, pattern, val) = (node.start(), node.pattern(), node.val());
+        if b >= self.own {
+            return None;
+        }
+        let size = val.ncols();
+        let c = (b + size).min(self.own) - b;
+        Some(HalfColumns {
+            b,
+            c,
+            top: val.submatrix(0, 0, c, c),
+            below: val.submatrix(c, 0, val.nrows() - c, c),
+            rest: b + c..b + size,
+            pattern,
+        })
+    }
+
     /// Forward substitution with the half's columns of `Bᵢ`'s factor on
     /// `x` (row-major, `k` columns): the half's rows become `Lᵢ⁻¹ b`, the
     /// separator's rows lose `Mᵢ Lᵢ⁻¹ b`.
@@ -307,38 +331,25 @@ impl Part {
         let n = x.len() / k.max(1);
         let mut tmp = Mat::<f64>::zeros(0, 0);
         for sn in 0..l.symbolic().n_supernodes() {
-            let node = l.supernode(sn);
-            let (b, pattern, val) = (node.start(), node.pattern(), node.val());
-            if b >= self.own {
+            let Some(h) = self.half_columns(l, sn) else {
                 break;
-            }
-            let size = val.ncols();
-            let c = (b + size).min(self.own) - b;
+            };
             let mut xm = MatMut::from_row_major_slice_mut(x, n, k);
-            solve_lower_triangular_in_place(
-                val.submatrix(0, 0, c, c),
-                xm.rb_mut().subrows_mut(b, c),
-                Par::Seq,
-            );
-            let below = val.submatrix(c, 0, val.nrows() - c, c);
-            if below.nrows() == 0 {
+            solve_lower_triangular_in_place(h.top, xm.rb_mut().subrows_mut(h.b, h.c), Par::Seq);
+            if h.below.nrows() == 0 {
                 continue;
             }
-            tmp.resize_with(below.nrows(), k, |_, _| 0.0);
+            tmp.resize_with(h.below.nrows(), k, |_, _| 0.0);
             matmul(
                 tmp.as_mut(),
                 Accum::Replace,
-                below,
-                xm.rb().subrows(b, c),
+                h.below,
+                xm.rb().subrows(h.b, h.c),
                 1.0,
                 Par::Seq,
             );
-            for q in 0..below.nrows() {
-                let row = if q < size - c {
-                    b + c + q
-                } else {
-                    pattern[q - (size - c)] as usize
-                };
+            for q in 0..h.below.nrows() {
+                let row = h.row(q);
                 for j in 0..k {
                     xm[(row, j)] -= tmp[(q, j)];
                 }
@@ -353,41 +364,51 @@ impl Part {
         let n = x.len() / k.max(1);
         let mut tmp = Mat::<f64>::zeros(0, 0);
         for sn in (0..l.symbolic().n_supernodes()).rev() {
-            let node = l.supernode(sn);
-            let (b, pattern, val) = (node.start(), node.pattern(), node.val());
-            if b >= self.own {
+            let Some(h) = self.half_columns(l, sn) else {
                 continue;
-            }
-            let size = val.ncols();
-            let c = (b + size).min(self.own) - b;
+            };
             let mut xm = MatMut::from_row_major_slice_mut(x, n, k);
-            let below = val.submatrix(c, 0, val.nrows() - c, c);
-            if below.nrows() > 0 {
-                tmp.resize_with(below.nrows(), k, |_, _| 0.0);
-                for q in 0..below.nrows() {
-                    let row = if q < size - c {
-                        b + c + q
-                    } else {
-                        pattern[q - (size - c)] as usize
-                    };
+            if h.below.nrows() > 0 {
+                tmp.resize_with(h.below.nrows(), k, |_, _| 0.0);
+                for q in 0..h.below.nrows() {
+                    let row = h.row(q);
                     for j in 0..k {
                         tmp[(q, j)] = xm[(row, j)];
                     }
                 }
                 matmul(
-                    xm.rb_mut().subrows_mut(b, c),
+                    xm.rb_mut().subrows_mut(h.b, h.c),
                     Accum::Add,
-                    below.transpose(),
+                    h.below.transpose(),
                     tmp.as_ref(),
                     -1.0,
                     Par::Seq,
                 );
             }
-            solve_upper_triangular_in_place(
-                val.submatrix(0, 0, c, c).transpose(),
-                xm.subrows_mut(b, c),
-                Par::Seq,
-            );
+            solve_upper_triangular_in_place(h.top.transpose(), xm.subrows_mut(h.b, h.c), Par::Seq);
+        }
+    }
+}
+
+/// A supernode's columns of a half (see `Part::half_columns`).
+struct HalfColumns<'a> {
+    b: usize,
+    c: usize,
+    top: MatRef<'a, f64>,
+    below: MatRef<'a, f64>,
+    /// The rows of the supernode's own block below the half's columns
+    /// (separator rows, in a supernode that straddles both).
+    rest: std::ops::Range<usize>,
+    pattern: &'a [u32],
+}
+
+impl HalfColumns<'_> {
+    /// The row of `below`'s `q`-th row: the rest of the supernode's own
+    /// block, then its pattern.
+    fn row(&self, q: usize) -> usize {
+        match self.rest.len() {
+            k if q < k => self.rest.start + q,
+            k => self.pattern[q - k] as usize,
         }
     }
 }
