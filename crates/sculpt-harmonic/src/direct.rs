@@ -101,12 +101,19 @@ pub struct GridSymbolic {
 impl GridSymbolic {
     /// Analyses the pattern of a `rows × cols` map.
     pub fn new(rows: usize, cols: usize) -> Result<GridSymbolic, HarmonicError> {
+        GridSymbolic::check_shape(rows, cols)?;
+        GridSymbolic::with_order(rows, cols, nested_dissection(rows, cols))
+    }
+
+    /// Whether a `rows × cols` map can be analysed: at least one cell, and
+    /// few enough for the factor's indices.
+    pub(crate) fn check_shape(rows: usize, cols: usize) -> Result<(), HarmonicError> {
         rows.checked_mul(cols)
             .filter(|&n| n > 0 && n < (i32::MAX as usize) / 4)
+            .map(drop)
             .ok_or(HarmonicError::TooLarge {
                 cells: rows.saturating_mul(cols),
-            })?;
-        GridSymbolic::with_order(rows, cols, nested_dissection(rows, cols))
+            })
     }
 
     /// Analyses the pattern of a `rows × cols` map eliminated in the order
@@ -397,6 +404,7 @@ impl DirectSolver {
     /// "Large maps"): 1.85 s → 1.19 s for 1000×1000 cells on 2 cores. The
     /// result does not depend on the number of threads.
     pub fn with_par(grid: &Grid, par: Par) -> Result<DirectSolver, HarmonicError> {
+        GridSymbolic::check_shape(grid.rows(), grid.cols())?;
         if grid.len() >= SPLIT_CELLS && grid.rows().min(grid.cols()) >= 3 {
             return Ok(DirectSolver {
                 grid: Arc::new(grid.clone()),
@@ -480,7 +488,7 @@ impl DirectSolver {
     /// the back solve `Lᵀ x = y` covers every supernode, for all goals at once.
     ///
     /// Returns one vector per goal, in the map's row-major cell order.
-    fn greens(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
+    pub(crate) fn greens(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
         let (symbolic, l_values) = match &self.factor {
             Factor::Whole { symbolic, l_values } => (symbolic, l_values),
             Factor::Split(split) => {
@@ -515,12 +523,6 @@ impl DirectSolver {
         (0..k)
             .map(|c| inv.iter().map(|&p| x[p as usize * k + c]).collect())
             .collect()
-    }
-
-    /// [`DirectSolver::greens`], for the split factor's tests.
-    #[cfg(test)]
-    pub(crate) fn greens_for_tests(&self, goals: &[Cell]) -> Vec<Vec<f64>> {
-        self.greens(goals)
     }
 
     /// [`DirectSolver::greens`] with faer's solve of the whole factor, for a

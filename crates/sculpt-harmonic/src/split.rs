@@ -511,7 +511,7 @@ mod tests {
             )
             .unwrap();
             let cells: Vec<Cell> = goals.iter().map(|&i| Cell::new(i / c, i % c)).collect();
-            let (a, b) = (split.greens(&goals), whole.greens_for_tests(&cells));
+            let (a, b) = (split.greens(&goals), whole.greens(&cells));
             let mut worst = 0.0f64;
             for (ga, gb) in a.iter().zip(&b) {
                 for (i, (&x, &y)) in ga.iter().zip(gb).enumerate() {
