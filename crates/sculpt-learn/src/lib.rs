@@ -12,6 +12,12 @@
 //!   and the speed of learning with P known ([`sweeps_to_value`],
 //!   [`advice_speedup`]): when the greedy route's value under the true
 //!   probabilities comes within a tolerance of a reference for good.
+//! - [`FrozenReward`]: the composite reward `r_τ + r_v` frozen after
+//!   advice, for an agent that learns it at its own discount: whether that
+//!   agent's optimal policy is loop-free ([`FrozenReward::loop_free_at`],
+//!   exact, by policy iteration) and the interval of discounts for which
+//!   it is ([`FrozenReward::safe_discounts`]). The bounds are computed at
+//!   one γ; they guarantee nothing at another.
 //! - [`explore`]: `P(t | s, a^t)` learnt from executions in
 //!   `sculpt-topo`'s simulator ([`Counts`] with a Beta prior, ε-greedy
 //!   episodes from the start), and targets given as visual features.
@@ -43,6 +49,7 @@
 mod engine;
 mod error;
 mod explore;
+mod frozen;
 mod task;
 mod value;
 
@@ -52,6 +59,7 @@ pub use crate::explore::{
     Counts, Episodes, Exploration, ExploreParams, ExploreReport, Target, estimate_probabilities,
     explore, graph_of, model_probabilities,
 };
+pub use crate::frozen::{DISCOUNT_RESOLUTION, FrozenReward, LoopCheck, SafeDiscounts, TIE};
 pub use crate::task::{LearnParams, Probabilities, Task, Update};
 pub use crate::value::{
     SweepsToValue, advice_speedup, greedy_value, optimal_learner, route_value, sweeps_to_value,

@@ -1,34 +1,38 @@
 //! `sculpt.CompositeReward`: the composite reward `r_τ + r_v` of converged
 //! LEARN-WITH-USER-REWARDS with given advice, frozen as a table over the
-//! pairs, for any agent.
+//! pairs, for any agent. The table and its loop check are
+//! `sculpt_learn::FrozenReward`; this module converts.
+
+use std::sync::OnceLock;
 
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
 use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sculpt_advice::{Advice, PairId, RewardModel};
-use sculpt_learn::{Counts, Exploration, ExploreParams, Target};
+use sculpt_learn::{Counts, Exploration, ExploreParams, FrozenReward, SafeDiscounts, Target};
 
-use crate::learner::{cell, known_p, learn_error};
+use crate::learner::{cell_with, known_p, learn_error};
 use crate::names;
 use crate::scenario::Scenario;
 
-/// The frozen composite reward of a scenario with advice.
+/// The frozen composite reward of a scenario with advice, built at one γ.
 #[pyclass(module = "sculpt._sculpt", frozen)]
 pub struct CompositeReward {
     first: Vec<usize>,
     /// Target via-point of each pair.
     targets: Vec<usize>,
-    task_reward: Vec<f64>,
-    user_reward: Vec<f64>,
+    /// `r_τ`, `r_v`, the true `P` and the γ it was built at.
+    frozen: FrozenReward,
     lower: Vec<f64>,
     upper: Vec<f64>,
     pairs: Vec<(String, String)>,
     names: Vec<String>,
-    loop_free: bool,
     sweeps: usize,
     converged: bool,
     rewards: String,
+    /// Found on first use (up to 10⁴ exact checks).
+    safe: OnceLock<SafeDiscounts>,
 }
 
 #[pymethods]
@@ -39,13 +43,18 @@ impl CompositeReward {
     /// bounded quadruple; `"unbounded"` the baseline without bounds
     /// (`f₁ = R · ω*`, no f₂). `P` is known (the scenario's execution
     /// model) unless `explore` gives a number of ε-greedy episodes to learn
-    /// it from in the seeded simulator first. Releases the GIL.
+    /// it from in the seeded simulator first. The learner converges at
+    /// `gamma` (default: the scenario's): the bounds, and so the guarantee,
+    /// hold for agents whose discount is near it (see `guarantee`).
+    /// Releases the GIL.
     #[new]
-    #[pyo3(signature = (scenario, advice = Vec::new(), rewards = "paper", explore = 0, epsilon = 0.2, seed = None))]
+    #[pyo3(signature = (scenario, advice = Vec::new(), gamma = None, rewards = "paper", explore = 0, epsilon = 0.2, seed = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         scenario: &Scenario,
         advice: Vec<(String, String)>,
+        gamma: Option<f64>,
         rewards: &str,
         explore: usize,
         epsilon: f64,
@@ -53,6 +62,10 @@ impl CompositeReward {
     ) -> PyResult<CompositeReward> {
         let s = scenario.inner.clone();
         let model = model_of(rewards, &s)?;
+        let mut params = s.params();
+        if let Some(g) = gamma {
+            params.gamma = agent_gamma(g)?;
+        }
         names::non_negative("epsilon", epsilon)?;
         if epsilon > 1.0 {
             return Err(PyValueError::new_err(format!(
@@ -61,7 +74,7 @@ impl CompositeReward {
         }
         let advice = advice_of(&s, &advice)?;
         let truth = known_p(&s)?;
-        let mut learner = cell(s.clone(), Some(model))?;
+        let mut learner = cell_with(s.clone(), Some(model), params)?;
         let seed = seed.unwrap_or(s.seed());
         let (sweeps, converged) = py
             .detach(|| {
@@ -100,8 +113,7 @@ impl CompositeReward {
                 )
             })
             .map_err(learn_error)?;
-        let frozen = learner.with_dependent(|s, l| freeze(s, l, sweeps, converged, rewards));
-        Ok(frozen)
+        learner.with_dependent(|s, l| freeze(s, l, &truth, sweeps, converged, rewards))
     }
 
     /// `r_τ + r_v` of the controller of `action` (a via-point name, or an
@@ -109,14 +121,14 @@ impl CompositeReward {
     fn reward(&self, state: &Bound<'_, PyAny>, action: &Bound<'_, PyAny>) -> PyResult<f64> {
         let s = self.state_of(state)?;
         let k = self.pair_of(s, action)?;
-        Ok(self.task_reward[k] + self.user_reward[k])
+        Ok(self.frozen.composite(PairId(k as u32)))
     }
 
     /// `r_v` alone, as [`CompositeReward::reward`] is addressed.
     fn user_reward_of(&self, state: &Bound<'_, PyAny>, action: &Bound<'_, PyAny>) -> PyResult<f64> {
         let s = self.state_of(state)?;
         let k = self.pair_of(s, action)?;
-        Ok(self.user_reward[k])
+        Ok(self.frozen.user_reward()[k])
     }
 
     /// Batched: `r_τ + r_v` for arrays of state and action indices (int64,
@@ -185,26 +197,56 @@ impl CompositeReward {
     /// `r_v` per pair.
     #[getter]
     fn user_reward<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.user_reward)
+        PyArray1::from_slice(py, self.frozen.user_reward())
     }
 
     /// `r_τ` per pair.
     #[getter]
     fn task_reward<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.task_reward)
+        PyArray1::from_slice(py, self.frozen.task_reward())
     }
 
-    /// The guarantee, with numbers: every pair's `r_v` against its bounds
-    /// at the converged `Q` (`lower < r_v < upper`, up to sculpt's
-    /// `BOUND_NOISE`), how many lie outside, and whether the greedy policy
-    /// of the frozen composite reward reaches the goal without repeating a
-    /// state from every via-point with `V > 0`.
-    fn guarantee<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    /// The discount the learner converged at, which the bounds were
+    /// computed for.
+    #[getter]
+    fn gamma(&self) -> f64 {
+        self.frozen.built_at()
+    }
+
+    /// The interval of agent discounts for which the frozen reward is
+    /// loop-free, as in `guarantee()["safe_discounts"]` (None when it loops
+    /// at its own γ).
+    #[getter]
+    fn safe_discounts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        safe_dict(py, self.safe())
+    }
+
+    /// The guarantee, with numbers, for an agent that learns this frozen
+    /// reward at discount `gamma` (default: the γ it was built at).
+    /// `loop_free` is decided exactly for that discount: the optimal
+    /// policy of the frozen MDP (the true `P`, `r_τ + r_v`, the robot stays
+    /// where a controller fails) reaches the goal without repeating a state
+    /// from every via-point with `V > 0` (`looping_from` and `failing`
+    /// name those that do not). `safe_discounts` is the interval of agent
+    /// discounts around the built one for which it is loop-free. The
+    /// bounds (`advised_pairs`, `within_bounds`) are those at the built γ's
+    /// converged `Q` (`lower < r_v < upper`, up to sculpt's `BOUND_NOISE`).
+    /// Releases the GIL.
+    #[pyo3(signature = (gamma = None))]
+    fn guarantee<'py>(&self, py: Python<'py>, gamma: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let agent = match gamma {
+            Some(g) => agent_gamma(g)?,
+            None => self.frozen.built_at(),
+        };
+        let check = py
+            .detach(|| self.frozen.loop_free_at(agent))
+            .map_err(learn_error)?;
         let d = PyDict::new(py);
         let rows = pyo3::types::PyList::empty(py);
         let mut outside = 0usize;
+        let user = self.frozen.user_reward();
         for (k, (a, b)) in self.pairs.iter().enumerate() {
-            let (lo, rv, hi) = (self.lower[k], self.user_reward[k], self.upper[k]);
+            let (lo, rv, hi) = (self.lower[k], user[k], self.upper[k]);
             let within = sculpt_advice::within_bounds(rv, (lo, hi), sculpt_advice::BOUND_NOISE);
             if !within {
                 outside += 1;
@@ -219,11 +261,44 @@ impl CompositeReward {
                 rows.append(row)?;
             }
         }
+        let failing = pyo3::types::PyList::empty(py);
+        for &(st, end) in &check.failing {
+            let row = PyDict::new(py);
+            let path = self.frozen.greedy_path(&check, st);
+            row.set_item("state", &self.names[st.get()])?;
+            row.set_item(
+                "route",
+                path.states
+                    .iter()
+                    .map(|v| self.names[v.get()].clone())
+                    .collect::<Vec<_>>(),
+            )?;
+            match end {
+                sculpt_learn::PathEnd::Loop(at) => {
+                    row.set_item("end", "loop")?;
+                    row.set_item("at", &self.names[at.get()])?;
+                }
+                _ => row.set_item("end", "dead_end")?,
+            }
+            failing.append(row)?;
+        }
+        let looping: Vec<&str> = check
+            .looping_from()
+            .iter()
+            .map(|v| self.names[v.get()].as_str())
+            .collect();
+        d.set_item("gamma", agent)?;
+        d.set_item("built_at", self.frozen.built_at())?;
         d.set_item("rewards", &self.rewards)?;
         d.set_item("advised_pairs", rows)?;
         d.set_item("outside_bounds", outside)?;
         d.set_item("within_bounds", outside == 0)?;
-        d.set_item("loop_free", self.loop_free)?;
+        d.set_item("loop_free", check.loop_free())?;
+        d.set_item("looping_from", looping)?;
+        d.set_item("failing", failing)?;
+        d.set_item("checked_states", check.checked)?;
+        let safe = py.detach(|| *self.safe());
+        d.set_item("safe_discounts", safe_dict(py, &safe)?)?;
         d.set_item("sweeps", self.sweeps)?;
         d.set_item("converged", self.converged)?;
         Ok(d)
@@ -231,10 +306,15 @@ impl CompositeReward {
 
     fn __repr__(&self) -> String {
         format!(
-            "CompositeReward({}, {} pairs, {} with a user reward)",
+            "CompositeReward({}, gamma={}, {} pairs, {} with a user reward)",
             self.rewards,
+            self.frozen.built_at(),
             self.pairs.len(),
-            self.user_reward.iter().filter(|&&x| x != 0.0).count()
+            self.frozen
+                .user_reward()
+                .iter()
+                .filter(|&&x| x != 0.0)
+                .count()
         )
     }
 }
@@ -266,20 +346,41 @@ fn advice_of(s: &sculpt_scenario::Scenario, advice: &[(String, String)]) -> PyRe
         .collect()
 }
 
-/// The converged learner's tables, frozen.
+/// An agent's discount, or a `ValueError` saying what is accepted.
+fn agent_gamma(g: f64) -> PyResult<f64> {
+    if g > 0.0 && g < 1.0 {
+        Ok(g)
+    } else {
+        Err(PyValueError::new_err(format!(
+            "gamma must be a discount strictly between 0 and 1, got {g}"
+        )))
+    }
+}
+
+/// `safe_discounts` as a dict: `low`, `high` (None when it loops at its own
+/// γ), `resolution`, `fails_below`, `fails_above`, `built_at`.
+fn safe_dict<'py>(py: Python<'py>, s: &SafeDiscounts) -> PyResult<Bound<'py, PyAny>> {
+    let d = PyDict::new(py);
+    d.set_item("low", s.interval.map(|i| i.0))?;
+    d.set_item("high", s.interval.map(|i| i.1))?;
+    d.set_item("resolution", s.resolution)?;
+    d.set_item("fails_below", s.fails_below)?;
+    d.set_item("fails_above", s.fails_above)?;
+    d.set_item("built_at", s.built_at)?;
+    Ok(d.into_any())
+}
+
+/// The converged learner's tables, frozen with the true `P`.
 fn freeze(
     s: &sculpt_scenario::Scenario,
     l: &sculpt_learn::TaskLearner<'_>,
+    truth: &sculpt_learn::Probabilities,
     sweeps: usize,
     converged: bool,
     rewards: &str,
-) -> CompositeReward {
+) -> PyResult<CompositeReward> {
     let n = s.graph().pair_count();
     let per = |f: &dyn Fn(PairId) -> f64| (0..n).map(|k| f(PairId(k as u32))).collect::<Vec<f64>>();
-    let loop_free = (0..s.graph().states() as u32)
-        .map(sculpt_advice::StateId)
-        .filter(|&st| l.v(st) > 1e-9)
-        .all(|st| l.greedy_path(st).reaches_goal());
     let first: Vec<usize> = (0..=s.graph().states())
         .map(|st| {
             if st == s.graph().states() {
@@ -289,13 +390,12 @@ fn freeze(
             }
         })
         .collect();
-    CompositeReward {
+    Ok(CompositeReward {
         first,
         targets: (0..n)
             .map(|k| s.graph().target(PairId(k as u32)).get())
             .collect(),
-        task_reward: per(&|k| l.task_reward(k)),
-        user_reward: per(&|k| l.user_reward(k)),
+        frozen: FrozenReward::of(l, truth).map_err(learn_error)?,
         lower: per(&|k| l.bounds(k).0),
         upper: per(&|k| l.bounds(k).1),
         pairs: crate::scenario::pairs(s),
@@ -305,14 +405,18 @@ fn freeze(
             .iter()
             .map(|v| v.name.clone())
             .collect(),
-        loop_free,
         sweeps,
         converged,
         rewards: rewards.to_string(),
-    }
+        safe: OnceLock::new(),
+    })
 }
 
 impl CompositeReward {
+    fn safe(&self) -> &SafeDiscounts {
+        self.safe.get_or_init(|| self.frozen.safe_discounts())
+    }
+
     fn state_of(&self, state: &Bound<'_, PyAny>) -> PyResult<usize> {
         if let Ok(name) = state.extract::<String>() {
             return self.names.iter().position(|n| *n == name).ok_or_else(|| {
@@ -389,7 +493,12 @@ impl CompositeReward {
                 )));
             }
             let k = lo + ac as usize;
-            out.push(self.user_reward[k] + if with_task { self.task_reward[k] } else { 0.0 });
+            let task = if with_task {
+                self.frozen.task_reward()[k]
+            } else {
+                0.0
+            };
+            out.push(self.frozen.user_reward()[k] + task);
         }
         Ok(PyArray1::from_vec(py, out))
     }

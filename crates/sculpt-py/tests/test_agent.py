@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
 import sculpt
 from sculpt.wrappers import CompositeRewardWrapper
@@ -67,7 +68,7 @@ def greedy_route(env, q):
 
 def test_an_outside_agent_learns_route_c_with_the_bounded_advice(paper):
     composite = sculpt.CompositeReward(paper, advice=ADVICE)
-    env = CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite)
+    env = CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite, gamma=GAMMA)
     q = train(env)
     route, loop = greedy_route(env, q)
     assert loop is None
@@ -76,7 +77,11 @@ def test_an_outside_agent_learns_route_c_with_the_bounded_advice(paper):
 
 def test_with_the_unbounded_baseline_the_same_agent_loops(paper):
     composite = sculpt.CompositeReward(paper, advice=ADVICE, rewards="unbounded")
-    env = CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite)
+    # The unbounded reward loops at every discount: using it is opting out.
+    with pytest.warns(sculpt.wrappers.LoopRiskWarning):
+        env = CompositeRewardWrapper(
+            gym.make("sculpt/Paper-v0"), composite, gamma=GAMMA, allow_loops=True
+        )
     # Looping episodes run to the step limit: fewer episodes suffice.
     q = train(env, episodes=300)
     route, loop = greedy_route(env, q)

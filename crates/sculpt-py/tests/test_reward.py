@@ -88,6 +88,9 @@ def test_p_learnt_from_explorations_is_seeded(paper):
         ({"epsilon": math.nan, "explore": 3}, ValueError, "epsilon"),
         ({"epsilon": -0.1, "explore": 3}, ValueError, "epsilon"),
         ({"epsilon": 1.5, "explore": 3}, ValueError, "epsilon"),
+        ({"gamma": 1.0}, ValueError, "gamma"),
+        ({"gamma": 0.0}, ValueError, "gamma"),
+        ({"gamma": math.nan}, ValueError, "gamma"),
     ],
 )
 def test_bad_composite_input(paper, kwargs, error, words):
@@ -115,7 +118,7 @@ def test_bad_lookups(composite):
 
 
 def test_the_wrapper_adds_rv_on_success_only(paper, composite):
-    env = CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite)
+    env = CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite, gamma=0.9)
     obs, _ = env.reset(seed=2)
     seen_success = seen_failure = False
     for _ in range(300):
@@ -134,16 +137,16 @@ def test_the_wrapper_adds_rv_on_success_only(paper, composite):
             obs, _ = env.reset()
     assert seen_success and seen_failure
     with pytest.raises(TypeError, match="CompositeReward"):
-        CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), object())
+        CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), object(), gamma=0.9)
     other = sculpt.CompositeReward(sculpt.Scenario.bundled("turtlebot3"))
     with pytest.raises(ValueError, match="another scenario"):
-        CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), other)
+        CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), other, gamma=0.9)
 
 
 def test_the_vector_wrapper_matches_the_single_one(paper, composite):
     n = 6
-    venv = CompositeRewardVectorWrapper(sculpt.SculptVectorEnv(n, paper), composite)
-    singles = [CompositeRewardWrapper(sculpt.make_env(paper), composite) for _ in range(n)]
+    venv = CompositeRewardVectorWrapper(sculpt.SculptVectorEnv(n, paper), composite, gamma=0.9)
+    singles = [CompositeRewardWrapper(sculpt.make_env(paper), composite, gamma=0.9) for _ in range(n)]
     venv.reset(seed=7)
     for i, e in enumerate(singles):
         e.reset(seed=7 + i)
@@ -156,3 +159,77 @@ def test_the_vector_wrapper_matches_the_single_one(paper, composite):
             assert rew[i] == r and info["user_reward"][i] == inf["user_reward"]
         if (term | trunc).any():
             break
+
+
+# The guarantee is for an agent's discount: the bounds are computed at one γ.
+
+
+def test_the_reward_keeps_and_shows_its_gamma(paper, composite):
+    assert composite.gamma == 0.9  # the scenario's
+    assert "gamma=0.9" in repr(composite)
+    at_99 = sculpt.CompositeReward(paper, advice=ADVICE, gamma=0.99)
+    assert at_99.gamma == 0.99 and "gamma=0.99" in repr(at_99)
+    # The learner converged at 0.99: another table.
+    assert not np.array_equal(at_99.user_reward, composite.user_reward)
+    assert at_99.guarantee()["gamma"] == 0.99 and at_99.guarantee()["built_at"] == 0.99
+
+
+def test_loop_freedom_is_decided_for_the_agents_discount(composite):
+    g = composite.guarantee()
+    assert g["gamma"] == g["built_at"] == 0.9 and g["loop_free"]
+    assert g["looping_from"] == [] and g["failing"] == [] and g["checked_states"] > 10
+    assert composite.guarantee(0.95)["loop_free"]
+    # A PPO/DQN agent at SB3's default discount loops on the reward built at 0.9.
+    far = composite.guarantee(0.99)
+    assert not far["loop_free"]
+    routes = {f["state"]: (f["route"], f["end"], f.get("at")) for f in far["failing"]}
+    assert routes["start"] == (["start", "west-office", "hall-w"], "loop", "start")
+    # Not (0, γ]: a myopic agent loops too.
+    myopic = composite.guarantee(0.05)
+    assert not myopic["loop_free"] and len(myopic["looping_from"]) == 6
+    safe = g["safe_discounts"]
+    assert safe == composite.safe_discounts
+    assert 0.05 < safe["low"] <= 0.1 and 0.96 <= safe["high"] < 0.97
+    assert safe["resolution"] == 1e-4
+    assert composite.guarantee(safe["low"])["loop_free"]
+    assert composite.guarantee(safe["high"])["loop_free"]
+    assert not composite.guarantee(safe["fails_below"])["loop_free"]
+    assert not composite.guarantee(safe["fails_above"])["loop_free"]
+    for bad in (0.0, 1.0, -1.0, math.nan):
+        with pytest.raises(ValueError, match="gamma"):
+            composite.guarantee(bad)
+
+
+def test_a_reward_built_at_099_is_safe_for_an_agent_at_099(paper):
+    r = sculpt.CompositeReward(paper, advice=ADVICE, gamma=0.99)
+    assert r.guarantee(0.99)["loop_free"] and r.guarantee(0.9)["loop_free"]
+    assert not r.guarantee(0.999)["loop_free"]
+    assert r.safe_discounts["low"] < 0.9 < 0.99 < r.safe_discounts["high"] < 0.999
+
+
+def test_the_unbounded_reward_has_no_safe_discounts(paper):
+    naive = sculpt.CompositeReward(paper, advice=ADVICE, rewards="unbounded")
+    safe = naive.guarantee()["safe_discounts"]
+    assert safe["low"] is None and safe["high"] is None
+
+
+def test_the_wrappers_refuse_an_agent_discount_that_loops(paper, composite):
+    with pytest.raises(ValueError) as e:
+        CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite, gamma=0.99)
+    text = str(e.value)
+    assert "built at gamma = 0.9" in text and "0.99" in text
+    assert "gamma=0.99" in text and "allow_loops=True" in text and "start" in text
+    with pytest.raises(ValueError, match="safe discounts"):
+        CompositeRewardVectorWrapper(sculpt.SculptVectorEnv(2, paper), composite, gamma=0.99)
+    with pytest.raises(TypeError, match="gamma"):
+        CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite)
+    with pytest.raises(TypeError, match="discount"):
+        CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite, gamma="0.9")
+    # Opting out is explicit and warns.
+    with pytest.warns(sculpt.wrappers.LoopRiskWarning, match="allow_loops"):
+        env = CompositeRewardWrapper(
+            gym.make("sculpt/Paper-v0"), composite, gamma=0.99, allow_loops=True
+        )
+    assert env.gamma == 0.99 and not env.guarantee["loop_free"]
+    ok = CompositeRewardWrapper(gym.make("sculpt/Paper-v0"), composite, gamma=0.95)
+    assert ok.guarantee["loop_free"] and ok.guarantee["gamma"] == 0.95

@@ -4,12 +4,23 @@
 where sculpt's model pays rewards: when the controller succeeds, as the
 task reward is paid. The task reward stays in ``info["task_reward"]`` and
 the added part is ``info["user_reward"]``. On the paper world the optimum
-of the frozen composite reward is then exactly sculpt's converged greedy
-policy.
+of the frozen composite reward, for an agent at the discount it was built
+at, is then exactly sculpt's converged greedy policy.
+
+The bounds that keep the composite reward loop-free are computed at one
+discount. Each wrapper therefore takes the discount of the agent that will
+learn from it (``gamma=``) and refuses one for which the frozen reward's
+optimal policy loops, with a ``ValueError`` that names the safe discounts
+and the fix: build the reward at the agent's discount,
+``sculpt.CompositeReward(scenario, advice, gamma=agent_gamma)``. A user who
+wants the loop (to study it) passes ``allow_loops=True``; the wrapper then
+warns with :class:`LoopRiskWarning` and records the check in
+``wrapper.guarantee``.
 """
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
 import gymnasium as gym
@@ -27,14 +38,65 @@ def _check(composite: Any) -> CompositeReward:
     return composite
 
 
-class CompositeRewardWrapper(gym.Wrapper):
-    """Adds ``r_v(s, a)`` of ``composite`` on every successful step."""
+class LoopRiskWarning(UserWarning):
+    """A composite reward used by an agent whose discount makes it loop
+    (``allow_loops=True``)."""
 
-    def __init__(self, env: gym.Env, composite: CompositeReward) -> None:
+
+def _for_agent(composite: CompositeReward, gamma: Any, allow_loops: bool) -> dict[str, Any]:
+    """The guarantee at the agent's discount, or the refusal."""
+    if isinstance(gamma, bool) or not isinstance(gamma, (int, float)):
+        raise TypeError(
+            "gamma must be the agent's discount, a number in (0, 1) "
+            f"(for SB3, the algorithm's gamma), not {gamma!r}"
+        )
+    g = composite.guarantee(float(gamma))
+    if g["loop_free"]:
+        return g
+    safe = g["safe_discounts"]
+    where = (
+        f"its safe discounts are [{safe['low']}, {safe['high']}]"
+        if safe["low"] is not None
+        else "it loops at every discount, its own included"
+    )
+    looping = ", ".join(g["looping_from"]) or ", ".join(f["state"] for f in g["failing"])
+    message = (
+        f"the composite reward was built at gamma = {composite.gamma}; an agent at "
+        f"gamma = {float(gamma)} is not covered by its bounds: {where}, and the optimal "
+        f"policy at {float(gamma)} does not reach the goal loop-free from {looping}. "
+        f"Build the reward at the agent's discount: "
+        f"sculpt.CompositeReward(scenario, advice, gamma={float(gamma)}); "
+        f"or pass allow_loops=True to use it anyway."
+    )
+    if not allow_loops:
+        raise ValueError(message)
+    warnings.warn(message, LoopRiskWarning, stacklevel=3)
+    return g
+
+
+class CompositeRewardWrapper(gym.Wrapper):
+    """Adds ``r_v(s, a)`` of ``composite`` on every successful step.
+
+    ``gamma`` is the discount of the agent that learns from it (required):
+    one for which the frozen reward's optimum loops is refused
+    (``ValueError``) unless ``allow_loops=True``. ``wrapper.guarantee`` is
+    ``composite.guarantee(gamma)``.
+    """
+
+    def __init__(
+        self,
+        env: gym.Env,
+        composite: CompositeReward,
+        *,
+        gamma: float,
+        allow_loops: bool = False,
+    ) -> None:
         super().__init__(env)
         self.composite = _check(composite)
         if len(composite.pairs) != len(env.unwrapped.scenario.pairs):
             raise ValueError("the composite reward was made for another scenario's graph")
+        self.guarantee = _for_agent(composite, gamma, allow_loops)
+        self.gamma = float(gamma)
         self._state: int | None = None
 
     def reset(self, **kwargs: Any) -> tuple[Any, dict[str, Any]]:
@@ -57,11 +119,23 @@ class CompositeRewardWrapper(gym.Wrapper):
 
 
 class CompositeRewardVectorWrapper(VectorWrapper):
-    """The vector twin, for :class:`sculpt.SculptVectorEnv`."""
+    """The vector twin, for :class:`sculpt.SculptVectorEnv`: the same
+    ``gamma`` and ``allow_loops``."""
 
-    def __init__(self, env: gym.vector.VectorEnv, composite: CompositeReward) -> None:
+    def __init__(
+        self,
+        env: gym.vector.VectorEnv,
+        composite: CompositeReward,
+        *,
+        gamma: float,
+        allow_loops: bool = False,
+    ) -> None:
         super().__init__(env)
         self.composite = _check(composite)
+        if len(composite.pairs) != len(env.unwrapped.scenario.pairs):
+            raise ValueError("the composite reward was made for another scenario's graph")
+        self.guarantee = _for_agent(composite, gamma, allow_loops)
+        self.gamma = float(gamma)
         self._obs: np.ndarray | None = None
 
     def reset(self, **kwargs: Any) -> tuple[np.ndarray, dict[str, Any]]:
