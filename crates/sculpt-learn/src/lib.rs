@@ -12,6 +12,10 @@
 //!   and the speed of learning with P known ([`sweeps_to_value`],
 //!   [`advice_speedup`]): when the greedy route's value under the true
 //!   probabilities comes within a tolerance of a reference for good.
+//! - [`EnvLayout`]: one step of an agent in the seeded simulator (action
+//!   index → controller, the success draw, task and user reward, the mask,
+//!   truncation and autoreset), the one step every environment front-end
+//!   calls.
 //! - [`FrozenReward`]: the composite reward `r_τ + r_v` frozen after
 //!   advice, for an agent that learns it at its own discount: whether that
 //!   agent's optimal policy is loop-free ([`FrozenReward::loop_free_at`],
@@ -47,6 +51,7 @@
 #![deny(missing_docs)]
 
 mod engine;
+mod env;
 mod error;
 mod explore;
 mod frozen;
@@ -54,6 +59,7 @@ mod task;
 mod value;
 
 pub use crate::engine::{GreedyPath, HistoryRow, PathEnd, RunReport, SweepReport, TaskLearner};
+pub use crate::env::{Advanced, Autoreset, EnvLayout, Episode, Step};
 pub use crate::error::LearnError;
 pub use crate::explore::{
     Counts, Episodes, Exploration, ExploreParams, ExploreReport, Target, estimate_probabilities,

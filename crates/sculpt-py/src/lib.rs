@@ -24,19 +24,21 @@ mod reward;
 mod scenario;
 mod sweep;
 
-pyo3::create_exception!(
-    _sculpt,
-    ScenarioError,
-    pyo3::exceptions::PyValueError,
-    "A scenario file that does not load: `.path`, `.line`, `.column` (None where the error has no place) and the CLI's message."
-);
-
-pyo3::create_exception!(
-    _sculpt,
-    SweepError,
-    pyo3::exceptions::PyRuntimeError,
-    "A sweep that cannot be loaded, run or merged: a bad sweep file (with its place), a shard that does not exist, a records folder of another sweep, a record that cannot be written (those written are kept), keys missing or recorded twice. `.kind` is one of \"invalid\", \"read\", \"shard\", \"other-sweep\", \"write\", \"records\", \"incomplete\"."
-);
+/// An exception of `sculpt.errors` (defined in Python, so that it
+/// pickles across processes), built from `args`.
+pub(crate) fn raise<'py, A>(py: Python<'py>, class: &str, args: A) -> PyErr
+where
+    A: pyo3::call::PyCallArgs<'py>,
+{
+    let made = py
+        .import("sculpt.errors")
+        .and_then(|m| m.getattr(class))
+        .and_then(|c| c.call1(args));
+    match made {
+        Ok(value) => PyErr::from_value(value),
+        Err(e) => e,
+    }
+}
 
 /// A Rust value as Python data: serialised to JSON and read back with
 /// `json.loads`, so the dicts and lists are exactly what the JSON
@@ -86,7 +88,6 @@ fn reproduce_paper(py: Python<'_>, seeds: usize) -> PyResult<Py<PyAny>> {
 
 #[pymodule]
 fn _sculpt(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add("ScenarioError", m.py().get_type::<ScenarioError>())?;
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<learner::Learner>()?;
     m.add_class::<env::EnvCore>()?;
@@ -96,7 +97,6 @@ fn _sculpt(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bundled::bundled_path, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_ansi, m)?)?;
     m.add_function(wrap_pyfunction!(render::render_rgb, m)?)?;
-    m.add("SweepError", m.py().get_type::<SweepError>())?;
     m.add_function(wrap_pyfunction!(sweep::sweep_manifest, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_shard, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_merge, m)?)?;

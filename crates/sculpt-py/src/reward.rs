@@ -28,6 +28,8 @@ pub struct CompositeReward {
     upper: Vec<f64>,
     pairs: Vec<(String, String)>,
     names: Vec<String>,
+    /// The task's start.
+    start: sculpt_advice::StateId,
     sweeps: usize,
     converged: bool,
     rewards: String,
@@ -227,7 +229,8 @@ impl CompositeReward {
     /// policy of the frozen MDP (the true `P`, `r_τ + r_v`, the robot stays
     /// where a controller fails) reaches the goal without repeating a state
     /// from every via-point with `V > 0` (`looping_from` and `failing`
-    /// name those that do not). `safe_discounts` is the interval of agent
+    /// name those that do not; `route` is the optimal route from the
+    /// task's start and `route_end` how it ends). `safe_discounts` is the interval of agent
     /// discounts around the built one for which it is loop-free. The
     /// bounds (`advised_pairs`, `within_bounds`) are those at the built γ's
     /// converged `Q` (`lower < r_v < upper`, up to sculpt's `BOUND_NOISE`).
@@ -273,12 +276,9 @@ impl CompositeReward {
                     .map(|v| self.names[v.get()].clone())
                     .collect::<Vec<_>>(),
             )?;
-            match end {
-                sculpt_learn::PathEnd::Loop(at) => {
-                    row.set_item("end", "loop")?;
-                    row.set_item("at", &self.names[at.get()])?;
-                }
-                _ => row.set_item("end", "dead_end")?,
+            row.set_item("end", end_name(end))?;
+            if let sculpt_learn::PathEnd::Loop(at) = end {
+                row.set_item("at", &self.names[at.get()])?;
             }
             failing.append(row)?;
         }
@@ -287,6 +287,16 @@ impl CompositeReward {
             .iter()
             .map(|v| self.names[v.get()].as_str())
             .collect();
+        let route = self.frozen.greedy_path(&check, self.start);
+        d.set_item(
+            "route",
+            route
+                .states
+                .iter()
+                .map(|v| self.names[v.get()].clone())
+                .collect::<Vec<_>>(),
+        )?;
+        d.set_item("route_end", end_name(route.end))?;
         d.set_item("gamma", agent)?;
         d.set_item("built_at", self.frozen.built_at())?;
         d.set_item("rewards", &self.rewards)?;
@@ -344,6 +354,15 @@ fn advice_of(s: &sculpt_scenario::Scenario, advice: &[(String, String)]) -> PyRe
             })
         })
         .collect()
+}
+
+/// How a route ends, as the learner's `greedy_path` says it.
+fn end_name(end: sculpt_learn::PathEnd) -> &'static str {
+    match end {
+        sculpt_learn::PathEnd::Goal => "goal",
+        sculpt_learn::PathEnd::Loop(_) => "loop",
+        sculpt_learn::PathEnd::DeadEnd => "dead_end",
+    }
 }
 
 /// An agent's discount, or a `ValueError` saying what is accepted.
@@ -405,6 +424,7 @@ fn freeze(
             .iter()
             .map(|v| v.name.clone())
             .collect(),
+        start: s.task().start,
         sweeps,
         converged,
         rewards: rewards.to_string(),

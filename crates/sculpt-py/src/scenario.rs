@@ -6,7 +6,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use sculpt_scenario::ScenarioError as RustError;
 
-use crate::{ScenarioError, to_python};
+use crate::to_python;
 
 /// A scenario error as `sculpt.ScenarioError`, with `.path`, `.line` and
 /// `.column` (None where the error has no place) and the CLI's message
@@ -30,42 +30,50 @@ pub(crate) fn error(e: RustError) -> PyErr {
         ) => (Some(file.clone()), None, None),
         (None, _) => (None, None, None),
     };
+    let kind = match &e {
+        RustError::Missing { .. } => "missing",
+        RustError::NotAFile { .. } => "not-a-file",
+        RustError::Read { .. } => "read",
+        RustError::NotText { .. } => "not-text",
+        RustError::Syntax { .. } => "syntax",
+        RustError::Invalid { .. } => "invalid",
+        RustError::Learn { .. } => "learn",
+        RustError::World { .. } => "world",
+        _ => "other",
+    };
+    let problem = match &e {
+        RustError::Invalid { problem, .. } => Some(kebab(&format!("{problem:?}"))),
+        _ => None,
+    };
+    let path = path.map(|p| p.display().to_string());
     Python::attach(|py| {
-        let err = ScenarioError::new_err(message.clone());
-        let value = err.value(py);
-        let set = |k: &str, v: Py<PyAny>| value.setattr(k, v);
-        let none = || py.None();
-        let ok = set(
-            "path",
-            path.map_or_else(none, |p| {
-                p.display()
-                    .to_string()
-                    .into_pyobject(py)
-                    .map_or_else(|_| py.None(), |s| s.into_any().unbind())
-            }),
+        crate::raise(
+            py,
+            "ScenarioError",
+            (message.clone(), path, line, column, kind, problem),
         )
-        .and_then(|_| set("line", opt_int(py, line)))
-        .and_then(|_| set("column", opt_int(py, column)))
-        .and_then(|_| set("message", message_obj(py, &message)));
-        match ok {
-            Ok(()) => err,
-            Err(e) => e,
-        }
     })
 }
 
-fn opt_int(py: Python<'_>, v: Option<usize>) -> Py<PyAny> {
-    match v {
-        Some(v) => v
-            .into_pyobject(py)
-            .map_or_else(|_| py.None(), |x| x.into_any().unbind()),
-        None => py.None(),
+/// The variant's name of a `Debug` rendering, in kebab case:
+/// `UnknownName { … }` → `unknown-name`.
+fn kebab(debug: &str) -> String {
+    let name: String = debug
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric())
+        .collect();
+    let mut out = String::new();
+    for (i, c) in name.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if i > 0 {
+                out.push('-');
+            }
+            out.push(c.to_ascii_lowercase());
+        } else {
+            out.push(c);
+        }
     }
-}
-
-fn message_obj(py: Python<'_>, m: &str) -> Py<PyAny> {
-    m.into_pyobject(py)
-        .map_or_else(|_| py.None(), |x| x.into_any().unbind())
+    out
 }
 
 /// A scenario: a world, a task, how learning runs, how advice becomes
@@ -115,6 +123,12 @@ impl Scenario {
     #[getter]
     fn name(&self) -> &str {
         self.inner.name()
+    }
+
+    /// Its seed (the simulator's, for environments made without one).
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.seed()
     }
 
     /// Its file.

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use sculpt_sweep::{Shard, Sweep, SweepError as RustError};
 
-use crate::{SweepError, to_python};
+use crate::to_python;
 
 fn error(e: RustError) -> PyErr {
     let kind = match &e {
@@ -20,11 +20,7 @@ fn error(e: RustError) -> PyErr {
         RustError::Incomplete { .. } => "incomplete",
         _ => "other",
     };
-    let err = SweepError::new_err(e.to_string());
-    Python::attach(|py| {
-        let _ = err.value(py).setattr("kind", kind);
-    });
-    err
+    Python::attach(|py| crate::raise(py, "SweepError", (e.to_string(), kind)))
 }
 
 fn load(path: PathBuf, seeds: Option<usize>) -> PyResult<Sweep> {

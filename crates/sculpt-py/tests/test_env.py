@@ -35,15 +35,17 @@ def test_spaces_actions_and_masks_follow_the_graph(paper):
     targets = [p[1] for p in paper.pairs if p[0] == "start"]
     assert env.actions(obs) == targets
     mask = info["action_mask"]
-    assert mask.dtype == np.bool_ and mask.shape == (width,)
-    assert list(mask) == [i < len(targets) for i in range(width)]
-    assert np.array_equal(env.action_masks(), mask)
+    # Gymnasium's convention (int8) in info, sb3-contrib's (bool) from the method.
+    assert mask.dtype == np.int8 and mask.shape == (width,)
+    assert list(mask) == [int(i < len(targets)) for i in range(width)]
+    assert env.action_masks().dtype == np.bool_
+    assert np.array_equal(env.action_masks(), mask.astype(bool))
 
 
 def test_an_action_outside_the_mask_stays_and_is_flagged():
     env = gym.make("sculpt/Paper-v0").unwrapped
     obs, info = env.reset(seed=3)
-    bad = int(np.flatnonzero(~info["action_mask"])[0])
+    bad = int(np.flatnonzero(info["action_mask"] == 0)[0])
     after, reward, terminated, truncated, info = env.step(bad)
     assert (after, reward, terminated, truncated) == (obs, 0.0, False, False)
     assert info["invalid_action"] and not info["success"]
@@ -179,3 +181,109 @@ def test_the_vector_env_truncates_at_its_step_limit():
     assert not trunc.any() and (rew == 0).all()
     with pytest.raises(ValueError, match="num_envs"):
         sculpt.SculptVectorEnv(0, "paper")
+
+
+# Gymnasium's idioms.
+
+
+def test_the_documented_masked_sample_draws_only_legal_actions():
+    env = gym.make("sculpt/Paper-v0")
+    obs, info = env.reset(seed=0)
+    env.action_space.seed(0)
+    for _ in range(200):
+        a = env.action_space.sample(mask=info["action_mask"])
+        assert info["action_mask"][a] == 1
+        obs, _, term, trunc, info = env.step(a)
+        assert not info["invalid_action"]
+        if term or trunc:
+            obs, info = env.reset()
+    venv = sculpt.SculptVectorEnv(5, "paper")
+    _, info = venv.reset(seed=1)
+    venv.action_space.seed(1)
+    for _ in range(50):
+        acts = venv.action_space.sample(mask=tuple(info["action_mask"]))
+        _, _, _, _, info = venv.step(acts)
+        assert not info["invalid_action"].any()
+
+
+def test_unseeded_environments_do_not_replay_each_other():
+    def trace(env):
+        # The same legal actions for every environment; only the success
+        # draws can differ.
+        rng = np.random.default_rng(0)
+        env.reset()
+        out = []
+        for _ in range(300):
+            a = int(rng.choice(np.flatnonzero(env.action_masks())))
+            _, _, term, trunc, info = env.step(a)
+            out.append(info["success"])
+            if term or trunc:
+                env.reset()
+        return out
+
+    a, b = (sculpt.SculptEnv("turtlebot3") for _ in range(2))
+    assert trace(a) != trace(b)
+    # Seeded at construction or at reset: reproducible.
+    c, d = (sculpt.SculptEnv("turtlebot3", seed=9) for _ in range(2))
+    assert trace(c) == trace(d)
+    def vtrace(venv):
+        rng = np.random.default_rng(0)
+        _, info = venv.reset()
+        out = []
+        for _ in range(300):
+            masks = venv.action_masks()
+            acts = np.array([rng.choice(np.flatnonzero(m)) for m in masks])
+            _, _, _, _, info = venv.step(acts)
+            out.append(info["success"].copy())
+        return np.array(out)
+
+    va, vb = (sculpt.SculptVectorEnv(3, "turtlebot3") for _ in range(2))
+    assert not np.array_equal(vtrace(va), vtrace(vb))
+    vc, vd = (sculpt.SculptVectorEnv(3, "turtlebot3", seed=4) for _ in range(2))
+    assert np.array_equal(vtrace(vc), vtrace(vd))
+
+
+def test_the_vector_env_reports_masks_in_its_infos_and_takes_seed_lists(paper):
+    n = 4
+    venv = sculpt.SculptVectorEnv(n, paper)
+    obs, info = venv.reset(seed=[5, 6, 7, 8])
+    width = venv.single_action_space.n
+    assert info["action_mask"].shape == (n, width) and info["action_mask"].dtype == np.int8
+    assert info["_action_mask"].all()
+    assert np.array_equal(venv.action_masks(), info["action_mask"].astype(bool))
+    single = sculpt.SculptEnv(paper)
+    _, sinfo = single.reset(seed=6)
+    assert np.array_equal(info["action_mask"][1], sinfo["action_mask"])
+    # A seed list steps each environment as a single one with that seed.
+    singles = [sculpt.SculptEnv(paper) for _ in range(n)]
+    for e, s in zip(singles, [5, 6, 7, 8]):
+        e.reset(seed=s)
+    for _ in range(10):
+        _, _, term, trunc, info = venv.step(np.zeros(n, dtype=np.int64))
+        for k in ("invalid_action", "success", "action_mask"):
+            assert info["_" + k].all()
+        for i, e in enumerate(singles):
+            _, _, _, _, inf = e.step(0)
+            assert info["success"][i] == inf["success"]
+            assert np.array_equal(info["action_mask"][i], inf["action_mask"])
+        if (term | trunc).any():
+            break
+    with pytest.raises(ValueError, match="one seed per environment"):
+        venv.reset(seed=[1, 2])
+
+
+def test_the_vector_env_renders():
+    venv = sculpt.SculptVectorEnv(2, "paper", render_mode="ansi")
+    assert venv.metadata["render_modes"] == ["ansi", "rgb_array"]
+    venv.reset(seed=0)
+    frames = venv.render()
+    assert len(frames) == 2 and all("robot at start" in f for f in frames)
+    venv = gym.make_vec(
+        "sculpt/Paper-v0", num_envs=3, vectorization_mode="vector_entry_point",
+        render_mode="rgb_array",
+    )
+    venv.reset(seed=0)
+    frames = venv.render()
+    assert len(frames) == 3 and frames[0].shape == (200, 200, 3)
+    with pytest.raises(ValueError, match="render_mode"):
+        sculpt.SculptVectorEnv(2, "paper", render_mode="human")

@@ -5,7 +5,9 @@ A thin face over the Rust crates (no engine logic is written in Python):
 
 - :class:`Scenario` loads, parses and replays scenario files
   (``Scenario.load``, ``Scenario.parse``, ``Scenario.bundled``);
-  :class:`ScenarioError` (a ``ValueError``) names the file, line and column.
+  :class:`ScenarioError` (a ``ValueError``) names the file, line and column
+  (``sculpt.errors``: the exceptions pickle, so they cross process pools
+  and Ray tasks).
 - :class:`Learner` is LEARN-WITH-USER-REWARDS on a scenario's world, its
   tables as numpy arrays in the order of ``Learner.pairs``.
 - :class:`CompositeReward` freezes ``r_τ + r_v`` of converged learning with
@@ -26,12 +28,11 @@ See docs/python.md in the repository.
 
 from __future__ import annotations
 
+from .errors import ScenarioError, SweepError
 from ._sculpt import (
     CompositeReward,
     Learner,
     Scenario,
-    ScenarioError,
-    SweepError,
     __version__,
     bundled_path,
     reproduce_paper,

@@ -4,8 +4,11 @@ Observation ``Discrete(n)``: the via-point the robot is at
 (``env.unwrapped.via_points`` names them). Action ``Discrete(k)``, ``k`` the
 largest out-degree of the graph: action ``i`` runs the ``i``-th controller
 applicable where the robot is (``env.unwrapped.actions(obs)`` names their
-targets, in the graph's order). ``info["action_mask"]`` and
-``env.unwrapped.action_masks()`` say which actions exist there.
+targets, in the graph's order). ``info["action_mask"]`` (``np.int8``, 1 =
+the action exists: Gymnasium's convention, so
+``env.action_space.sample(mask=info["action_mask"])`` draws a legal action)
+and ``env.unwrapped.action_masks()`` (bool: sb3-contrib's convention) say
+which actions exist there.
 
 An action outside the mask (an index with no controller at the robot's
 via-point) leaves the robot where it is, pays nothing, costs the step and
@@ -18,6 +21,12 @@ the paper, and is paid nothing (``info["success"]``). The episode
 terminates at a goal; states to avoid pay their negative reward and do not
 end it (in sculpt's model goals alone are absorbing). Episodes are
 truncated after ``max_episode_steps`` (100 for the registered ids).
+
+Seeding follows Gymnasium's ``np_random``: ``reset(seed=…)`` restarts the
+simulator's random stream (the same seed and actions give the same
+episode); the first ``reset()`` without a seed, on an environment made
+without one, draws fresh entropy, so two unseeded environments do not
+replay one another.
 """
 
 from __future__ import annotations
@@ -36,6 +45,9 @@ from ._sculpt import Scenario
 MAX_EPISODE_STEPS = 100
 
 _BUNDLED = ("paper", "adversarial", "turtlebot3", "generated")
+
+#: Seeds drawn from entropy are below this (the simulator takes a u64).
+_SEED_RANGE = 2**63
 
 
 def _scenario(scenario: Scenario | str) -> Scenario:
@@ -70,6 +82,9 @@ class SculptEnv(gym.Env):
         self.scenario = _scenario(scenario)
         self.render_mode = render_mode
         self._core = _sculpt.EnvCore(self.scenario, seed)
+        # Seeded at construction, or not yet: the first unseeded reset then
+        # draws from entropy.
+        self._seeded = seed is not None
         self.via_points: list[str] = self.scenario.via_points
         self.observation_space = spaces.Discrete(self._core.states)
         self.action_space = spaces.Discrete(self._core.width)
@@ -81,13 +96,19 @@ class SculptEnv(gym.Env):
         return [self.via_points[t] for t in self._core.action_targets(int(obs))]
 
     def action_masks(self) -> np.ndarray:
-        """Which actions exist where the robot is (bool, length ``k``)."""
-        return self._core.action_mask(self._core.state)
+        """Which actions exist where the robot is (bool, length ``k``:
+        sb3-contrib's ``MaskablePPO`` reads it)."""
+        return self._core.action_mask(self._core.state).astype(bool)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[int, dict[str, Any]]:
         super().reset(seed=seed)
+        if seed is None and not self._seeded:
+            # Gymnasium's np_random was seeded from entropy by super().reset.
+            seed = int(self.np_random.integers(_SEED_RANGE))
+        if seed is not None:
+            self._seeded = True
         state = self._core.reset(seed)
         self._route = [state]
         return int(state), {"action_mask": self._core.action_mask(state)}
@@ -118,16 +139,42 @@ class SculptEnv(gym.Env):
         return None
 
 
+def _seeds(seed: int | list[int] | None, n: int) -> list[int]:
+    """Gymnasium's vector seeding: an int seeds environment ``i`` with
+    ``seed + i``; a list gives one seed per environment."""
+    if isinstance(seed, (list, tuple, np.ndarray)):
+        seeds = [int(s) for s in seed]
+        if len(seeds) != n:
+            raise ValueError(f"seed lists one seed per environment: expected {n}, got {len(seeds)}")
+    else:
+        seeds = [int(seed) + i for i in range(n)]
+    for s in seeds:
+        if not 0 <= s < 2**64:
+            raise ValueError(f"seeds must be integers in [0, 2**64), got {s}")
+    return seeds
+
+
 class SculptVectorEnv(VectorEnv):
     """``num_envs`` robots stepped together in Rust (rayon), in one call.
 
     Autoreset is ``NEXT_STEP``: the step after an episode ended resets that
     environment (observation: the start, reward 0) instead of acting.
-    Environment ``i`` is seeded ``seed + i``. ``infos`` holds
-    ``"invalid_action"`` and ``"success"`` arrays.
+    ``reset(seed=s)`` seeds environment ``i`` with ``s + i`` (or takes a
+    list of one seed per environment), so it steps exactly as a single
+    environment seeded ``s + i``; the first unseeded reset draws fresh
+    entropy. ``infos`` holds ``"action_mask"`` (``(N, k)`` int8),
+    ``"invalid_action"`` and ``"success"`` arrays, each with Gymnasium's
+    ``"_key"`` mask (every environment reports every key);
+    ``action_masks()`` gives the ``(N, k)`` bool masks. ``render_mode``
+    ``"ansi"`` or ``"rgb_array"`` renders each robot where it is (a list of
+    frames; the single environment also draws its route).
     """
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+    metadata = {
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+        "render_modes": ["ansi", "rgb_array"],
+        "render_fps": 4,
+    }
 
     def __init__(
         self,
@@ -135,13 +182,25 @@ class SculptVectorEnv(VectorEnv):
         scenario: Scenario | str = "paper",
         max_episode_steps: int = MAX_EPISODE_STEPS,
         seed: int | None = None,
+        render_mode: str | None = None,
         **kwargs: Any,
     ) -> None:
-        kwargs.pop("render_mode", None)
         if kwargs:
             raise TypeError(f"unexpected arguments: {sorted(kwargs)}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be one of {self.metadata['render_modes']} or None, "
+                f"not {render_mode!r}"
+            )
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
         self.scenario = _scenario(scenario)
-        self._core = _sculpt.VecEnvCore(self.scenario, num_envs, max_episode_steps, seed)
+        self.render_mode = render_mode
+        base = self.scenario.seed if seed is None else seed
+        self._core = _sculpt.VecEnvCore(
+            self.scenario, max_episode_steps, _seeds(base, num_envs)
+        )
+        self._seeded = seed is not None
         self.num_envs = num_envs
         self.via_points: list[str] = self.scenario.via_points
         self.single_observation_space = spaces.Discrete(self._core.states)
@@ -154,13 +213,33 @@ class SculptVectorEnv(VectorEnv):
         self._truncated = np.zeros(num_envs, dtype=np.bool_)
         self._invalid = np.zeros(num_envs, dtype=np.bool_)
         self._success = np.zeros(num_envs, dtype=np.bool_)
+        self._terminal = np.zeros(num_envs, dtype=np.int64)
+        self._masks = np.zeros((num_envs, self._core.width), dtype=np.int8)
+        self._every = np.ones(num_envs, dtype=np.bool_)
+
+    def action_masks(self) -> np.ndarray:
+        """Which actions exist where each robot is: ``(num_envs, k)`` bool."""
+        self._core.masks_into(self._masks)
+        return self._masks.astype(bool)
+
+    def _mask_info(self) -> dict[str, np.ndarray]:
+        self._core.masks_into(self._masks)
+        return {"action_mask": self._masks.copy(), "_action_mask": self._every.copy()}
 
     def reset(
-        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+        self, *, seed: int | list[int] | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        super().reset(seed=seed)
-        self._core.reset(self._obs, seed)
-        return self._obs.copy(), {}
+        listed = isinstance(seed, (list, tuple, np.ndarray))
+        super().reset(seed=None if listed else seed)
+        seeds = None
+        if seed is not None:
+            seeds = _seeds(seed, self.num_envs)
+        elif not self._seeded:
+            seeds = [int(s) for s in self.np_random.integers(2**63, size=self.num_envs)]
+        if seeds is not None:
+            self._seeded = True
+        self._core.reset(self._obs, seeds)
+        return self._obs.copy(), self._mask_info()
 
     def step(
         self, actions: Any
@@ -180,8 +259,15 @@ class SculptVectorEnv(VectorEnv):
             self._truncated,
             self._invalid,
             self._success,
+            self._terminal,
         )
-        infos = {"invalid_action": self._invalid.copy(), "success": self._success.copy()}
+        infos = {
+            "invalid_action": self._invalid.copy(),
+            "_invalid_action": self._every.copy(),
+            "success": self._success.copy(),
+            "_success": self._every.copy(),
+            **self._mask_info(),
+        }
         return (
             self._obs.copy(),
             self._reward.copy(),
@@ -189,6 +275,14 @@ class SculptVectorEnv(VectorEnv):
             self._truncated.copy(),
             infos,
         )
+
+    def render(self) -> list[str] | list[np.ndarray] | None:
+        """Each robot where it is: a list of ``num_envs`` frames."""
+        if self.render_mode == "ansi":
+            return [_sculpt.render_ansi(self.scenario, int(s), [int(s)]) for s in self._obs]
+        if self.render_mode == "rgb_array":
+            return [_sculpt.render_rgb(self.scenario, int(s), [int(s)]) for s in self._obs]
+        return None
 
 
 def make_env(scenario: Scenario | str, **kwargs: Any) -> gym.Env:

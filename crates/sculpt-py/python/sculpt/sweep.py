@@ -34,7 +34,7 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from . import _sculpt
-from ._sculpt import SweepError
+from .errors import SweepError
 
 __all__ = ["SweepError", "bundled", "manifest", "merge", "run", "run_shard"]
 
