@@ -26,6 +26,7 @@ pub(crate) fn markdown(run: &PaperRun) -> String {
     header(&mut md, run);
     claims(&mut md, "Claims", &run.claims);
     scale(&mut md, run);
+    gammas(&mut md, run);
     phases(&mut md, run);
     let head = &run.scales[0];
     for st in std::iter::once(&head.paper_study).chain(&run.more_studies) {
@@ -129,6 +130,48 @@ fn scale(md: &mut String, run: &PaperRun) {
             cells.join(" | ")
         );
     }
+    md.push('\n');
+}
+
+fn gammas(md: &mut String, run: &PaperRun) {
+    let t = &run.gamma_table;
+    let heads: Vec<String> = t
+        .columns
+        .iter()
+        .map(|(g, r)| format!("γ = {g}, R = {r}"))
+        .collect();
+    let _ = writeln!(
+        md,
+        "## Which Figure-4 claims hold at which discount
+
+The bounds are computed at the learner's γ (f₁ ∝ (1 − γ) Q), so each γ is its own experiment: the learner converges at that γ, the same two pieces of advice are given, and each claim is decided again. The last rows give route (c) and the agent discounts for which the composite reward frozen after (c) stays loop-free (exact checks on the 10⁻⁴ lattice): an agent learning the frozen reward at a discount outside them loops.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| claim | {} |\n|---|{}",
+        heads.join(" | "),
+        "---|".repeat(heads.len())
+    );
+    for row in &t.rows {
+        let cells: Vec<String> = row
+            .verdicts
+            .iter()
+            .map(|h| h.map_or_else(|| "–".into(), verdict))
+            .collect();
+        let _ = writeln!(md, "| {} | {} |", row.id.statement(), cells.join(" | "));
+    }
+    let routes: Vec<String> = t.route_c.clone();
+    let _ = writeln!(md, "| route (c) | {} |", routes.join(" | "));
+    let safe: Vec<String> = t
+        .safe_discounts
+        .iter()
+        .map(|s| s.map_or_else(|| "none".into(), |(lo, hi)| format!("[{lo}, {hi}]")))
+        .collect();
+    let _ = writeln!(
+        md,
+        "| agent discounts for which the frozen (c) reward is loop-free | {} |",
+        safe.join(" | ")
+    );
     md.push('\n');
 }
 

@@ -5,7 +5,7 @@
 use std::sync::Arc;
 
 use sculpt_advice::{Advice, PairContext, PairId, RewardModel, StateId, UserRewardFn};
-use sculpt_learn::{Probabilities, Task, TaskLearner};
+use sculpt_learn::{FrozenReward, LearnParams, Probabilities, Task, TaskLearner};
 use sculpt_scenario::{Scenario, Step};
 use serde::Serialize;
 
@@ -99,11 +99,17 @@ pub struct HistoryPoint {
     pub q: f64,
 }
 
-/// The Figure-4 experiment at one final reward `R`.
+/// The Figure-4 experiment at one final reward `R` and one discount γ.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Figure4 {
     /// The final reward `R`.
     pub final_reward: f64,
+    /// The discount the learner ran at.
+    pub gamma: f64,
+    /// The agent discounts for which the composite reward frozen after
+    /// phase c is loop-free (`[low, high]` on the 1e-4 lattice; `None` if
+    /// it loops at its own γ).
+    pub safe_discounts: Option<(f64, f64)>,
     /// Phases a, b, c, naive, c-without-f2.
     pub phases: Vec<PhaseRecord>,
     /// The optimal value from the start (true P, no advice).
@@ -145,17 +151,20 @@ pub fn bounds_hold(l: &TaskLearner<'_>) -> bool {
     })
 }
 
-/// Whether the greedy policy from every state with `V > 0` reaches a goal.
-pub fn loop_free(l: &TaskLearner<'_>) -> bool {
-    (0..l.graph().states() as u32)
-        .map(StateId)
-        .filter(|&s| l.v(s) > 1e-9)
-        .all(|s| l.greedy_path(s).reaches_goal())
+/// Whether the optimal policy of the learner's composite reward, at its
+/// own γ and under `p`, reaches a goal without repeating a state from every
+/// state with `V > 0` ([`FrozenReward::loop_free_at`]: the one loop-free
+/// check of the Python face, the replay and the experiment).
+pub fn loop_free(l: &TaskLearner<'_>, p: &Probabilities) -> bool {
+    FrozenReward::of(l, p)
+        .and_then(|f| f.loop_free_at(l.params().gamma))
+        .is_ok_and(|c| c.loop_free())
 }
 
 struct Ctx<'a> {
     s: &'a Scenario,
     task: Task,
+    params: LearnParams,
     p: Probabilities,
     t: StateId,
 }
@@ -176,13 +185,13 @@ impl Ctx<'_> {
                 self.s.graph(),
                 &self.task,
                 &self.p,
-                self.s.params().gamma,
+                self.params.gamma,
                 &path.states,
                 path.end,
             ),
             sweeps,
             converged,
-            loop_free: loop_free(l),
+            loop_free: loop_free(l, &self.p),
             within_bounds: bounds_hold(l),
             at_t: Some(AtT {
                 via_point: self.s.state_name(self.t).into(),
@@ -208,7 +217,7 @@ impl Ctx<'_> {
         advice: Figure4Advice,
         labels: [&str; 3],
     ) -> Result<(TaskLearner<'_>, Vec<PhaseRecord>, [usize; 2]), ExperimentError> {
-        let mut l = TaskLearner::new(self.s.graph(), self.task.clone(), self.s.params(), model)?;
+        let mut l = TaskLearner::new(self.s.graph(), self.task.clone(), self.params, model)?;
         let mut records = Vec::new();
         let mut at = [0; 2];
         let r = l.run(&self.p)?;
@@ -223,15 +232,29 @@ impl Ctx<'_> {
     }
 }
 
-/// Runs the Figure-4 experiment of scenario `s` with final reward `r`.
+/// Runs the Figure-4 experiment of scenario `s` with final reward `r` at
+/// the scenario's γ.
 pub fn figure4(s: &Scenario, r: f64) -> Result<Figure4, ExperimentError> {
+    figure4_at(s, r, s.params().gamma)
+}
+
+/// Runs the Figure-4 experiment of scenario `s` with final reward `r` and
+/// the learner at discount `gamma` (the rest of the scenario's parameters
+/// kept).
+pub fn figure4_at(s: &Scenario, r: f64, gamma: f64) -> Result<Figure4, ExperimentError> {
     let advice = Figure4Advice::of(s)?;
+    let params = LearnParams {
+        gamma,
+        ..s.params()
+    };
+    params.validate()?;
     let ctx = Ctx {
         s,
         task: Task {
             final_reward: r,
             ..s.task().clone()
         },
+        params,
         p: s.known_probabilities()?,
         t: advice.second.0,
     };
@@ -245,7 +268,8 @@ pub fn figure4(s: &Scenario, r: f64) -> Result<Figure4, ExperimentError> {
     )?;
     phases.push(naive.1[2].clone());
     phases.push(no_f2.1[2].clone());
-    let optimal = optimal_learner(s.graph(), &ctx.task, s.params(), &ctx.p)?;
+    let optimal = optimal_learner(s.graph(), &ctx.task, params, &ctx.p)?;
+    let safe_discounts = FrozenReward::of(&paper, &ctx.p)?.safe_discounts().interval;
     let k1 = s.graph().applicable(advice.first.0, advice.first.1)?;
     let k2 = s.graph().applicable(advice.second.0, advice.second.1)?;
     let history = paper
@@ -269,6 +293,8 @@ pub fn figure4(s: &Scenario, r: f64) -> Result<Figure4, ExperimentError> {
         .collect();
     Ok(Figure4 {
         final_reward: r,
+        gamma,
+        safe_discounts,
         phases,
         optimal_value: optimal.v(ctx.task.start),
         history,
@@ -451,6 +477,7 @@ fn reproduces(ctx: &Ctx<'_>, a: &[String], advice: Figure4Advice) -> Result<bool
     let ctx = Ctx {
         s: ctx.s,
         task: ctx.task.clone(),
+        params: ctx.params,
         p: ctx.p.clone(),
         t: advice.second.0,
     };
@@ -522,6 +549,7 @@ pub fn advice_choice(s: &Scenario, r: f64) -> Result<AdviceChoice, ExperimentErr
     let ctx = Ctx {
         s,
         task: task.clone(),
+        params: s.params(),
         p: s.known_probabilities()?,
         t: chosen.second.0,
     };

@@ -62,7 +62,7 @@ pub use crate::error::ExperimentError;
 pub use crate::fading::{Fading, FadingPoint, RECOMMENDATIONS, UNRELIABLE, fading};
 pub use crate::figure4::{
     AdviceChoice, Figure4, Figure4Advice, HistoryPoint, PhaseRecord, advice_choice, bounds_hold,
-    figure4, loop_free,
+    figure4, figure4_at, loop_free,
 };
 pub use crate::route::Route;
 pub use crate::smoothing::{ALPHAS, SWEEP_BUDGET, Smoothing, SmoothingRow, found_case, smoothing};
@@ -113,6 +113,8 @@ pub struct Config {
     pub robustness: Robustness,
     /// The final rewards of the scale table (the first is the headline).
     pub final_rewards: Vec<f64>,
+    /// The discounts of the γ table (Figure 4's claims at each γ and `R`).
+    pub gammas: Vec<f64>,
     /// Seeds of the fading study.
     pub fading_seeds: usize,
     /// Random timelines per α_v in the smoothing study.
@@ -128,6 +130,7 @@ impl Config {
             budget: Budget::DEFAULT,
             robustness: Robustness::paper(),
             final_rewards: vec![1.0, 10.0, 100.0],
+            gammas: vec![0.9, 0.95, 0.99],
             fading_seeds: 100,
             smoothing_runs: 100,
             provenance: Provenance::default(),
@@ -185,6 +188,22 @@ pub struct ScaleRow {
     pub verdicts: Vec<Option<Verdict>>,
 }
 
+/// Figure 4's claims at each discount γ and final reward `R`: where the
+/// routes (a), (b), (c), the loop without bounds and the bounds hold, and
+/// for which agent discounts the reward frozen after (c) is loop-free.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GammaTable {
+    /// The columns: `(γ, R)`, γ-major.
+    pub columns: Vec<(f64, f64)>,
+    /// One row per Figure-4 claim: its verdict in each column.
+    pub rows: Vec<ScaleRow>,
+    /// Per column, the (c) reward's safe agent discounts (`None`: it loops
+    /// at its own γ).
+    pub safe_discounts: Vec<Option<(f64, f64)>>,
+    /// Per column, route (c) by names.
+    pub route_c: Vec<String>,
+}
+
 /// Everything at one final reward.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AtScale {
@@ -222,6 +241,8 @@ pub struct PaperRun {
     pub claims: Vec<Claim>,
     /// Which claim holds at which `R`.
     pub scale_table: Vec<ScaleRow>,
+    /// Figure 4's claims at which γ and `R`.
+    pub gamma_table: GammaTable,
 }
 
 fn describe_execution(e: &sculpt_topo::ExecutionModel) -> String {
@@ -334,6 +355,7 @@ impl PaperRun {
                 .filter(|c| c.id == ClaimId::SpeedupExecutions || c.id == ClaimId::SpeedupSweeps),
         );
         let scale_table = scale_table(&scales);
+        let gamma_table = gamma_table(inputs.paper, config, progress)?;
         Ok(PaperRun {
             setup,
             config: config.clone(),
@@ -341,8 +363,57 @@ impl PaperRun {
             more_studies,
             claims,
             scale_table,
+            gamma_table,
         })
     }
+}
+
+/// Figure 4 at every `(γ, R)` of the configuration.
+fn gamma_table(
+    s: &sculpt_scenario::Scenario,
+    config: &Config,
+    progress: Progress<'_>,
+) -> Result<GammaTable, ExperimentError> {
+    if config.gammas.is_empty() || config.gammas.iter().any(|g| !(*g > 0.0 && *g < 1.0)) {
+        return Err(ExperimentError::InvalidParameter {
+            name: "gammas",
+            expected: "one or more discounts strictly between 0 and 1",
+        });
+    }
+    let mut columns = Vec::new();
+    let mut figures = Vec::new();
+    for &g in &config.gammas {
+        for &r in &config.final_rewards {
+            progress(&format!("γ = {g}, R = {r}: Figure 4"), 0, 1);
+            figures.push(figure4_at(s, r, g)?);
+            columns.push((g, r));
+        }
+    }
+    let strip = |scope: &str| scope.split(", R = ").next().unwrap_or(scope).to_string();
+    let mut rows: Vec<ScaleRow> = Vec::new();
+    for (i, f) in figures.iter().enumerate() {
+        for c in f.claims(s) {
+            let scope = strip(&c.scope);
+            let j = match rows.iter().position(|r| r.id == c.id) {
+                Some(j) => j,
+                None => {
+                    rows.push(ScaleRow {
+                        id: c.id,
+                        scope,
+                        verdicts: vec![None; figures.len()],
+                    });
+                    rows.len() - 1
+                }
+            };
+            rows[j].verdicts[i] = Some(c.verdict);
+        }
+    }
+    Ok(GammaTable {
+        columns,
+        rows,
+        safe_discounts: figures.iter().map(|f| f.safe_discounts).collect(),
+        route_c: figures.iter().map(|f| f.phase("c").route.text()).collect(),
+    })
 }
 
 fn at_scale(
@@ -534,7 +605,7 @@ fn adversarial(s: &Scenario, r: f64) -> Result<PhaseRecord, ExperimentError> {
         ),
         sweeps: report.sweeps,
         converged: report.converged,
-        loop_free: loop_free(&l),
+        loop_free: loop_free(&l, &p),
         within_bounds: bounds_hold(&l),
         at_t: None,
     })

@@ -291,6 +291,15 @@ impl<'g> TaskLearner<'g> {
         }
     }
 
+    /// The reward paid when pair `k`'s controller fails and the robot stays
+    /// at its source: 0, except under potential shaping, where the
+    /// transition `s → s` earns `(γ − 1) Φ(s)`.
+    pub fn failure_reward(&self, k: PairId) -> f64 {
+        self.phi.as_ref().map_or(0.0, |phi| {
+            (self.params.gamma - 1.0) * phi[self.graph.source(k).get()]
+        })
+    }
+
     /// The bounds on pair `k`'s user reward at the current `Q`:
     /// `(lower, upper)` = `(−max_b Q(s, b) − r_τ, (1 − γ) Q(s, a) − r_τ)`.
     pub fn bounds(&self, k: PairId) -> (f64, f64) {

@@ -14,11 +14,12 @@
 //!
 //! The frozen MDP: states are the via-points, the actions at `s` its pairs
 //! `(s, a^t)`; the controller succeeds with `P(t | s, a^t)` and pays
-//! `r_τ + r_v` of the pair, or fails, pays nothing and leaves the robot at
-//! `s`; goals are absorbing with value 0. Its optimal values satisfy
-//! `V(s) = max_a P (r + γ V(t)) / (1 − γ (1 − P))` (the agent retries or
-//! switches after a failure: both give this `V`, and the same greedy
-//! actions).
+//! `r_τ + r_v` of the pair, or fails, pays nothing (potential shaping: its
+//! `(γ − 1) Φ(s)`) and leaves the robot at `s`; goals are absorbing with
+//! value 0. Its optimal values satisfy
+//! `V(s) = max_a (P (r + γ V(t)) + (1 − P) f) / (1 − γ (1 − P))`, `f` the
+//! failure reward (the agent retries or switches after a failure: both give
+//! this `V`, and the same greedy actions).
 
 use std::collections::HashSet;
 
@@ -46,6 +47,9 @@ pub struct FrozenReward {
     goal: Vec<bool>,
     task_reward: Vec<f64>,
     user_reward: Vec<f64>,
+    /// Paid when the controller fails and the robot stays (0 but for
+    /// potential shaping's `(γ − 1) Φ(s)`).
+    failure_reward: Vec<f64>,
     p: Probabilities,
     built_at: f64,
 }
@@ -148,14 +152,16 @@ impl FrozenReward {
     pub fn of(learner: &TaskLearner<'_>, p: &Probabilities) -> Result<FrozenReward, LearnError> {
         let g = learner.graph();
         let pairs = (0..g.pair_count()).map(|k| PairId(k as u32));
-        FrozenReward::new(
+        let mut f = FrozenReward::new(
             g.clone(),
             &learner.task().goals,
             pairs.clone().map(|k| learner.task_reward(k)).collect(),
-            pairs.map(|k| learner.user_reward(k)).collect(),
+            pairs.clone().map(|k| learner.user_reward(k)).collect(),
             p.clone(),
             learner.params().gamma,
-        )
+        )?;
+        f.failure_reward = pairs.map(|k| learner.failure_reward(k)).collect();
+        Ok(f)
     }
 
     /// A frozen reward from its parts: one task and one user reward per
@@ -199,6 +205,7 @@ impl FrozenReward {
             goal[s.get()] = true;
         }
         Ok(FrozenReward {
+            failure_reward: vec![0.0; n],
             graph,
             goal,
             task_reward,
@@ -236,6 +243,12 @@ impl FrozenReward {
     /// `r_v` per pair.
     pub fn user_reward(&self) -> &[f64] {
         &self.user_reward
+    }
+
+    /// The reward paid when each pair's controller fails (0 but for
+    /// potential shaping).
+    pub fn failure_reward(&self) -> &[f64] {
+        &self.failure_reward
     }
 
     /// `r_τ + r_v` of pair `k`.
@@ -315,15 +328,13 @@ impl FrozenReward {
         out
     }
 
-    /// `P (r + γ V(t)) / (1 − γ (1 − P))` of pair `k`.
+    /// `(P (r + γ V(t)) + (1 − P) f) / (1 − γ (1 − P))` of pair `k`.
     fn value_of(&self, k: usize, gamma: f64, v: &[f64]) -> f64 {
         let p = self.p.as_slice()[k];
-        if p == 0.0 {
-            return 0.0;
-        }
+        let f = self.failure_reward[k];
         let t = self.graph.target(PairId(k as u32)).get();
         let r = self.task_reward[k] + self.user_reward[k];
-        p * (r + gamma * v[t]) / (1.0 - gamma * (1.0 - p))
+        (p * (r + gamma * v[t]) + (1.0 - p) * f) / (1.0 - gamma * (1.0 - p))
     }
 
     /// Policy iteration from `start` (or the best immediate reward), then
@@ -435,18 +446,17 @@ impl FrozenReward {
     /// cycle in closed form.
     fn evaluate(&self, policy: &[Option<usize>], gamma: f64) -> Vec<f64> {
         let n = policy.len();
-        // (c_s, d_s, next(s)); a goal, an empty row or P = 0 ends a chain.
+        // (c_s, d_s, next(s)); a goal or an empty row ends a chain (with
+        // P = 0, d_s = 0: the chain's value stops at c_s).
         let step: Vec<Option<(f64, f64, usize)>> = (0..n)
             .map(|s| {
                 let k = policy[s]?;
                 let p = self.p.as_slice()[k];
-                if p == 0.0 {
-                    return None;
-                }
                 let den = 1.0 - gamma * (1.0 - p);
                 let r = self.task_reward[k] + self.user_reward[k];
+                let f = self.failure_reward[k];
                 let t = self.graph.target(PairId(k as u32)).get();
-                Some((p * r / den, p * gamma / den, t))
+                Some(((p * r + (1.0 - p) * f) / den, p * gamma / den, t))
             })
             .collect();
         let mut v = vec![0.0; n];

@@ -33,7 +33,10 @@ fn steps_pay_on_success_and_stay_on_failure() {
     assert!(mask[..d].iter().all(|&m| m == 1));
     assert_eq!(layout.pair_of(start, d as i64), None);
     assert_eq!(layout.pair_of(start, -1), None);
-    assert_eq!(layout.pair_of(start, 0).unwrap().get(), layout.first_pair(start));
+    assert_eq!(
+        layout.pair_of(start, 0).unwrap().get(),
+        layout.first_pair(start)
+    );
 
     let p_model = ExecutionModel::LengthDecay { per_cell: 0.995 };
     let mut sim = Simulator::new(&world, p_model.clone(), 3).unwrap();
@@ -59,7 +62,10 @@ fn steps_pay_on_success_and_stay_on_failure() {
     }
     let p = model_probabilities(&world, &graph, &p_model).unwrap();
     let pk = p.as_slice()[layout.first_pair(start)];
-    assert!(pk < 1.0 && won > 0 && lost > 0, "P = {pk}: {won} won, {lost} lost");
+    assert!(
+        pk < 1.0 && won > 0 && lost > 0,
+        "P = {pk}: {won} won, {lost} lost"
+    );
 }
 
 #[test]
@@ -84,7 +90,9 @@ fn truncation_and_both_autoreset_modes() {
                 assert_eq!(a.terminal, None);
             }
         }
-        let a = layout.advance(&mut sim, &mut ep, bad, 3, mode, None).unwrap();
+        let a = layout
+            .advance(&mut sim, &mut ep, bad, 3, mode, None)
+            .unwrap();
         match mode {
             // The step after the end resets instead of acting.
             Autoreset::NextStep => {

@@ -243,6 +243,10 @@ fn on_the_paper_world_the_reward_built_at_0_9_loops_at_0_99_and_at_0_05() {
     let safe = f.safe_discounts();
     let (lo, hi) = safe.interval.unwrap();
     // Pinned: the lattice points 0.0837 and 0.9670 (0.0836 and 0.9671 loop).
-    assert_eq!(((lo * 1e4).round(), (hi * 1e4).round()), (837.0, 9670.0), "{safe:?}");
+    assert_eq!(
+        ((lo * 1e4).round(), (hi * 1e4).round()),
+        (837.0, 9670.0),
+        "{safe:?}"
+    );
     assert!(safe.fails_below.is_some() && safe.fails_above.is_some());
 }

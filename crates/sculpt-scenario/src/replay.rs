@@ -274,11 +274,7 @@ impl Scenario {
             goals: l.task().goals.clone(),
             greedy_path: path.states,
             end: path.end,
-            looping_from: (0..self.graph.states() as u32)
-                .map(StateId)
-                .filter(|&s| !l.is_goal(s) && l.v(s) > 1e-9)
-                .filter(|&s| matches!(l.greedy_path(s).end, PathEnd::Loop(_)))
-                .collect(),
+            looping_from: looping_from(l, p),
             executions,
             pairs,
         }
@@ -429,4 +425,17 @@ impl Scenario {
         sculpt_learn::advice_speedup(&|| self.learner(), &advice, &p, 0.01)
             .map_err(|e| places.learn(e))
     }
+}
+
+/// The states with `V > 0` whose optimal route, for the learner's own
+/// composite reward at its γ under `p`, runs into a loop: the one
+/// loop-free check ([`sculpt_learn::FrozenReward::loop_free_at`]) that the
+/// experiment, the session and the Python face use too.
+fn looping_from(l: &TaskLearner<'_>, p: &Probabilities) -> Vec<StateId> {
+    sculpt_learn::FrozenReward::of(l, p)
+        .and_then(|f| f.loop_free_at(l.params().gamma))
+        .map(|c| c.looping_from())
+        // Unreachable: a learner's rewards are finite and its γ valid, and
+        // `p` has one probability per pair of its graph.
+        .unwrap_or_default()
 }

@@ -649,14 +649,15 @@ fn a_built_scenario_may_slip() {
     assert_eq!(learnt.execution(), &slip);
 }
 
-/// "V > 0" is `V > 1e-9`, strictly: a patrol of two via-points whose loop
-/// `s → t → s` is worth exactly 1e-9 at `s` and exactly 0 at `t` lists no
-/// looping state. With γ = ½, r(s, t) = 1e-9 and r(t, s) = −5e-10 (= −½ ·
-/// 1e-9 exactly, a power of two apart), P = 1 and in-place sweeps, the
-/// first sweep lands on the fixed point exactly: Q(s, t) = 1e-9 + ½ · 0,
-/// then Q(t, s) = −5e-10 + ½ · 1e-9 = 0.
+/// "V > 0" is exact (the loop check is `FrozenReward::loop_free_at`'s
+/// policy iteration, with no noise threshold): a patrol of two via-points
+/// whose loop `s → t → s` is worth exactly 1e-9 at `s` and exactly 0 at
+/// `t` lists `s` as looping, and not `t`. With γ = ½, r(s, t) = 1e-9 and
+/// r(t, s) = −5e-10 (= −½ · 1e-9 exactly, a power of two apart), P = 1
+/// and in-place sweeps, the first sweep lands on the fixed point exactly:
+/// Q(s, t) = 1e-9 + ½ · 0, then Q(t, s) = −5e-10 + ½ · 1e-9 = 0.
 #[test]
-fn a_value_of_exactly_the_threshold_is_not_a_value() {
+fn a_value_just_above_zero_is_checked_and_zero_is_not() {
     let text = r#"Scenario(
     name: "threshold",
     world: Grid(rows: ["......", "......", "......"], map_size: (3, 6),
@@ -665,7 +666,7 @@ fn a_value_of_exactly_the_threshold_is_not_a_value() {
         intermediate: [("s", "t", 1e-9), ("t", "s", -5e-10)]),
     learning: Learning(gamma: 0.5, update: InPlace, probabilities: Known(Deterministic)),
     timeline: [Converge("done")],
-    expect: [("done", LoopFree), ("done", Loops)],
+    expect: [("done", Loops)],
 )"#;
     let s = Scenario::parse_uploaded(text, "threshold.ron").unwrap_or_else(|e| panic!("{e}"));
     let mut r = Replayer::new(&s).unwrap();
@@ -673,7 +674,7 @@ fn a_value_of_exactly_the_threshold_is_not_a_value() {
     let (vs, vt) = (r.learner().v(id(&s, "s")), r.learner().v(id(&s, "t")));
     assert_eq!((vs, vt), (1e-9, 0.0));
     assert_eq!(names(&s, &phase.greedy_path), ["s", "t"]);
-    assert!(phase.looping_from.is_empty(), "{:?}", phase.looping_from);
+    assert_eq!(names(&s, &phase.looping_from), ["s"]);
     let replay = s.replay().unwrap();
     assert!(replay.passed(), "{:?}", replay.verdicts);
 }
