@@ -39,21 +39,11 @@ pub(crate) fn cell(
     s: Arc<RustScenario>,
     model: Option<sculpt_advice::RewardModel>,
 ) -> PyResult<Cell> {
-    let params = s.params();
-    cell_with(s, model, params)
-}
-
-/// As [`cell`], with other learning parameters (a reward built at another γ).
-pub(crate) fn cell_with(
-    s: Arc<RustScenario>,
-    model: Option<sculpt_advice::RewardModel>,
-    params: sculpt_learn::LearnParams,
-) -> PyResult<Cell> {
     Cell::try_new(s, |s| {
         TaskLearner::new(
             s.graph(),
             s.task().clone(),
-            params,
+            s.params(),
             model.unwrap_or_else(|| s.model().clone()),
         )
     })

@@ -10,9 +10,9 @@ use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sculpt_advice::{Advice, PairId, RewardModel};
-use sculpt_learn::{Counts, Exploration, ExploreParams, FrozenReward, SafeDiscounts, Target};
+use sculpt_learn::{FrozenReward, SafeDiscounts};
 
-use crate::learner::{cell_with, known_p, learn_error};
+use crate::learner::{known_p, learn_error};
 use crate::names;
 use crate::scenario::Scenario;
 
@@ -39,83 +39,75 @@ pub struct CompositeReward {
 
 #[pymethods]
 impl CompositeReward {
-    /// Converges the scenario's learner with `advice` (pairs `(from, to)`
-    /// by names, each recommended once, in order, each followed by a
-    /// convergence) and freezes `r_τ + r_v`. `rewards="paper"` is the
-    /// bounded quadruple; `"unbounded"` the baseline without bounds
-    /// (`f₁ = R · ω*`, no f₂). `P` is known (the scenario's execution
-    /// model) unless `explore` gives a number of ε-greedy episodes to learn
-    /// it from in the seeded simulator first. The learner converges at
-    /// `gamma` (default: the scenario's): the bounds, and so the guarantee,
-    /// hold for agents whose discount is near it (see `guarantee`).
+    /// Replays the timeline `[Converge, Advise(pair), Converge, …]` (each
+    /// piece of `advice`, pairs `(from, to)` by names, recommended once, in
+    /// order, each followed by a convergence) through the scenario layer,
+    /// with the scenario's own settings — its reward model, its P (known,
+    /// or learnt with its prior and exploration schedule) — and freezes
+    /// `r_τ + r_v`. `rewards` overrides the reward model: `"paper"` (the
+    /// bounded quadruple) or `"unbounded"` (the baseline without bounds,
+    /// `f₁ = R · ω*`, no f₂). `explore` episodes (a scenario whose P is
+    /// learnt) are run first, as an `Explore` step. The learner converges
+    /// at `gamma` (default: the scenario's): the bounds, and so the
+    /// guarantee, hold for agents whose discount is near it (see
+    /// `guarantee`). `seed` overrides the scenario's simulator seed.
     /// Releases the GIL.
     #[new]
-    #[pyo3(signature = (scenario, advice = Vec::new(), gamma = None, rewards = "paper", explore = 0, epsilon = 0.2, seed = None))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (scenario, advice = Vec::new(), gamma = None, rewards = None, explore = 0, seed = None))]
     fn new(
         py: Python<'_>,
         scenario: &Scenario,
         advice: Vec<(String, String)>,
         gamma: Option<f64>,
-        rewards: &str,
+        rewards: Option<&str>,
         explore: usize,
-        epsilon: f64,
         seed: Option<u64>,
     ) -> PyResult<CompositeReward> {
         let s = scenario.inner.clone();
-        let model = model_of(rewards, &s)?;
+        let (model, label) = match rewards {
+            Some(r) => (model_of(r, &s)?, r.to_string()),
+            None => (s.model().clone(), model_name(s.model()).to_string()),
+        };
         let mut params = s.params();
         if let Some(g) = gamma {
             params.gamma = agent_gamma(g)?;
         }
-        names::non_negative("epsilon", epsilon)?;
-        if epsilon > 1.0 {
+        let advice = advice_of(&s, &advice)?;
+        if explore > 0 && matches!(s.probabilities(), sculpt_scenario::ProbabilitySource::Known) {
             return Err(PyValueError::new_err(format!(
-                "epsilon must be a probability in [0, 1], got {epsilon}"
+                "explore={explore}: {}'s P is known (probabilities: Known(...)), there is nothing to learn; \
+                 use a scenario whose probabilities are Learnt(...) (such as scenarios/learnt-p.ron), or explore=0",
+                s.name()
             )));
         }
-        let advice = advice_of(&s, &advice)?;
         let truth = known_p(&s)?;
-        let mut learner = cell_with(s.clone(), Some(model), params)?;
         let seed = seed.unwrap_or(s.seed());
-        let (sweeps, converged) = py
-            .detach(|| {
-                learner.with_dependent_mut(
-                    |s, l| -> Result<(usize, bool), sculpt_learn::LearnError> {
-                        let p = if explore > 0 {
-                            let mut sim = sculpt_topo::Simulator::new(
-                                s.world(),
-                                s.execution().clone(),
-                                seed,
-                            )?;
-                            let params = ExploreParams {
-                                epsilon,
-                                episodes: 0,
-                                seed,
-                                ..ExploreParams::DEFAULT
-                            };
-                            let mut x = Exploration::new(
-                                s.world(),
-                                Counts::new(s.graph(), 1.0, 1.0)?,
-                                Target::States,
-                                &params,
-                            )?;
-                            x.run(l, &mut sim, explore)?;
-                            x.probabilities(s.graph())
-                        } else {
-                            truth.clone()
-                        };
-                        let mut r = l.run(&p)?;
-                        for a in &advice {
-                            l.advise(a, &p)?;
-                            r = l.run(&p)?;
-                        }
-                        Ok((l.sweeps(), r.converged))
-                    },
-                )
-            })
-            .map_err(learn_error)?;
-        learner.with_dependent(|s, l| freeze(s, l, &truth, sweeps, converged, rewards))
+        let frozen = py.detach(|| -> Result<_, String> {
+            use sculpt_scenario::{Replayer, Step};
+            let mut r =
+                Replayer::with_learning(&s, params, model, seed).map_err(|e| e.to_string())?;
+            let first = if explore > 0 {
+                Step::Explore(explore, "explored".into())
+            } else {
+                Step::Converge("converged".into())
+            };
+            let step = |r: &mut Replayer<'_>, st: &Step| r.step(st).map_err(|e| e.to_string());
+            let mut phase = step(&mut r, &first)?;
+            for (i, a) in advice.iter().enumerate() {
+                step(&mut r, &Step::Advise(*a))?;
+                phase = step(&mut r, &Step::Converge(format!("advice {}", i + 1)))?;
+            }
+            let phase = phase.ok_or("a convergence step snapshots its phase")?;
+            Ok(freeze(
+                &s,
+                r.learner(),
+                &truth,
+                phase.sweeps,
+                phase.converged,
+                &label,
+            ))
+        });
+        frozen.map_err(pyo3::exceptions::PyRuntimeError::new_err)?
     }
 
     /// `r_τ + r_v` of the controller of `action` (a via-point name, or an
@@ -329,6 +321,17 @@ impl CompositeReward {
     }
 }
 
+/// The name of a scenario's reward model, for the repr and `guarantee`.
+fn model_name(m: &RewardModel) -> &'static str {
+    match m {
+        RewardModel::Paper => "paper",
+        RewardModel::Generic { .. } => "generic",
+        RewardModel::Unbounded { .. } => "unbounded",
+        RewardModel::Potential { .. } => "potential",
+        _ => "custom",
+    }
+}
+
 /// The reward model named `rewards`.
 fn model_of(rewards: &str, s: &sculpt_scenario::Scenario) -> PyResult<RewardModel> {
     match rewards {
@@ -460,14 +463,12 @@ impl CompositeReward {
                 .clone()
                 .find(|&k| self.pairs[k].1 == name)
                 .ok_or_else(|| {
-                    PyValueError::new_err(format!(
-                        "the controller of {name} is not applicable at {} (applicable: {})",
-                        self.names[s],
-                        range
-                            .map(|k| self.pairs[k].1.clone())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ))
+                    let refusal = sculpt_scenario::Refusal::NotApplicable {
+                        state: self.names[s].clone(),
+                        action: name.clone(),
+                        applicable: range.map(|k| self.pairs[k].1.clone()).collect(),
+                    };
+                    PyValueError::new_err(refusal.to_string())
                 });
         }
         let a: i64 = action.extract()?;

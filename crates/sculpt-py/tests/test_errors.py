@@ -76,9 +76,12 @@ def test_errors_cross_a_process_pool(method):
 def test_errors_cross_a_ray_task(ray_cluster):  # noqa: F811
     ray = ray_cluster
 
+    # Self-contained: a Ray worker cannot import this test module.
     @ray.remote
     def task():
-        parse_broken()
+        import sculpt
+
+        sculpt.Scenario.parse("Scenario(\n    name: 1,\n)", path="broken.ron")
 
     with pytest.raises(ScenarioError) as caught:
         ray.get(task.remote())

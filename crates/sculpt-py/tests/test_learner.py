@@ -70,7 +70,7 @@ def test_recommending_a_state_recommends_a_path(paper):
     "kwargs, error, words",
     [
         ({"pair": ("start", "hal-w")}, KeyError, "hall-w"),
-        ({"pair": ("start", "target")}, ValueError, "not applicable at start"),
+        ({"pair": ("start", "target")}, ValueError, "not applicable at via-point start"),
         ({"state": "nowhere"}, KeyError, "nowhere"),
         ({"state": "start"}, ValueError, "recommends nothing"),
         ({}, ValueError, "exactly one of"),

@@ -71,12 +71,34 @@ def test_without_the_bounds_the_advice_forms_a_loop(paper):
     assert not g["within_bounds"] and g["outside_bounds"] > 0
 
 
-def test_p_learnt_from_explorations_is_seeded(paper):
-    a = sculpt.CompositeReward(paper, advice=ADVICE[:1], explore=30, seed=4)
-    b = sculpt.CompositeReward(paper, advice=ADVICE[:1], explore=30, seed=4)
-    c = sculpt.CompositeReward(paper, advice=ADVICE[:1], explore=30, seed=5)
+def test_p_learnt_from_explorations_is_seeded(root):
+    # The scenario's own prior, ε and episode length (learnt-p.ron), its
+    # seed unless another is given.
+    learnt = sculpt.Scenario.load(root / "scenarios" / "learnt-p.ron")
+    a = sculpt.CompositeReward(learnt, advice=ADVICE[:1], explore=30, seed=4)
+    b = sculpt.CompositeReward(learnt, advice=ADVICE[:1], explore=30, seed=4)
+    c = sculpt.CompositeReward(learnt, advice=ADVICE[:1], explore=30, seed=5)
     assert np.array_equal(a.user_reward, b.user_reward)
     assert not np.array_equal(a.user_reward, c.user_reward)
+
+
+def test_the_reward_honours_the_scenarios_own_settings(root, paper):
+    # Replayed through the scenario layer: the same tables as the CLI's
+    # replay of the same timeline.
+    composite = sculpt.CompositeReward(paper, advice=ADVICE)
+    assert repr(composite).startswith("CompositeReward(paper,")
+    pbrs = sculpt.Scenario.load(root / "scenarios" / "pbrs.ron")
+    shaped = sculpt.CompositeReward(pbrs, advice=[("start", "hall-w")] * 2)
+    # Its reward model is potential shaping, not the paper's quadruple.
+    assert repr(shaped).startswith("CompositeReward(potential,")
+    assert shaped.guarantee()["rewards"] == "potential"
+    assert shaped.guarantee()["route"] == ["start", "hall-n", "hall-e", "target"]
+    # The same advice under the paper's quadruple tunes the route.
+    tuned = sculpt.CompositeReward(pbrs, advice=[("start", "hall-w")] * 2, rewards="paper")
+    assert tuned.guarantee()["route"][:2] == ["start", "hall-w"]
+    # A learnt-P scenario without exploration learns on its prior.
+    learnt = sculpt.Scenario.load(root / "scenarios" / "learnt-p.ron")
+    assert sculpt.CompositeReward(learnt).guarantee()["converged"]
 
 
 @pytest.mark.parametrize(
@@ -85,9 +107,7 @@ def test_p_learnt_from_explorations_is_seeded(paper):
         ({"advice": [("start", "nowhere")]}, KeyError, "nowhere"),
         ({"advice": [("start", "target")]}, ValueError, "not applicable"),
         ({"rewards": "bounded"}, ValueError, '"paper" or "unbounded"'),
-        ({"epsilon": math.nan, "explore": 3}, ValueError, "epsilon"),
-        ({"epsilon": -0.1, "explore": 3}, ValueError, "epsilon"),
-        ({"epsilon": 1.5, "explore": 3}, ValueError, "epsilon"),
+        ({"explore": 3}, ValueError, "P is known"),
         ({"gamma": 1.0}, ValueError, "gamma"),
         ({"gamma": 0.0}, ValueError, "gamma"),
         ({"gamma": math.nan}, ValueError, "gamma"),

@@ -14,7 +14,7 @@
 use std::fmt;
 
 use schemars::JsonSchema;
-use sculpt_advice::{Advice, StateId};
+use sculpt_advice::{Advice, Graph, StateId};
 use sculpt_learn::PathEnd;
 use sculpt_topo::World;
 use serde::Serialize;
@@ -153,6 +153,156 @@ impl fmt::Display for Recommendation {
                 state,
                 from: Some(from),
             } => write!(f, "state {state} from {from}"),
+        }
+    }
+}
+
+/// Why a recommendation by names does not resolve to advice: typed, for a
+/// front end to branch on, and rendered in one place (its
+/// [`Refusal::message`] and [`Refusal::hint`], and its `Display`, which
+/// joins them). The session, the Python face and the scenario layer all
+/// resolve names through [`resolve`] and [`via_point`].
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Refusal {
+    /// A name that is not a via-point of the world.
+    UnknownViaPoint {
+        /// The name given (cut at `sculpt_topo::HINTED_NAME_LEN`
+        /// characters).
+        name: String,
+        /// Up to three known names close to it.
+        closest: Vec<String>,
+    },
+    /// The action `a^action` is not applicable at `state`.
+    NotApplicable {
+        /// The state.
+        state: String,
+        /// The action's target.
+        action: String,
+        /// The targets of the actions applicable at `state`.
+        applicable: Vec<String>,
+    },
+    /// A recommended via-point that is where its path would start.
+    EmptyRecommendation {
+        /// The via-point.
+        state: String,
+    },
+}
+
+impl Refusal {
+    /// What is wrong, in words.
+    pub fn message(&self) -> String {
+        match self {
+            Refusal::UnknownViaPoint { name, .. } => format!("no via-point named {name:?}"),
+            Refusal::NotApplicable { state, action, .. } => format!(
+                "action a^{action} is not applicable at via-point {state}: they share no map region"
+            ),
+            Refusal::EmptyRecommendation { state } => format!(
+                "via-point {state} is where the path starts: recommend another via-point, or give from"
+            ),
+        }
+    }
+
+    /// What would be accepted (empty when there is nothing to suggest).
+    pub fn hint(&self) -> String {
+        match self {
+            Refusal::UnknownViaPoint { closest, .. } if !closest.is_empty() => {
+                format!("did you mean {}?", closest.join(", "))
+            }
+            Refusal::NotApplicable {
+                state, applicable, ..
+            } => {
+                let list: Vec<String> = applicable.iter().map(|t| format!("a^{t}")).collect();
+                format!(
+                    "applicable at {state}: {}",
+                    if list.is_empty() {
+                        "none".to_string()
+                    } else {
+                        list.join(", ")
+                    }
+                )
+            }
+            _ => String::new(),
+        }
+    }
+
+    /// The refusal of `(s, a^t)` when it is not a pair of `graph`.
+    pub fn not_applicable(world: &World, graph: &Graph, s: StateId, t: StateId) -> Refusal {
+        Refusal::NotApplicable {
+            state: name(world, s),
+            action: name(world, t),
+            applicable: graph
+                .targets(s)
+                .iter()
+                .map(|&x| name(world, StateId(x)))
+                .collect(),
+        }
+    }
+}
+
+/// `message (hint)`, or the message alone.
+impl fmt::Display for Refusal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let hint = self.hint();
+        if hint.is_empty() {
+            write!(f, "{}", self.message())
+        } else {
+            write!(f, "{} ({hint})", self.message())
+        }
+    }
+}
+
+impl std::error::Error for Refusal {}
+
+/// The via-point called `name`, or [`Refusal::UnknownViaPoint`] with the
+/// closest names.
+pub fn via_point(world: &World, name: &str) -> Result<StateId, Refusal> {
+    world.via_point_id(name).map(|v| StateId(v.0)).map_err(|_| {
+        let closest =
+            sculpt_topo::closest_names(name, world.via_points().iter().map(|v| v.name.as_str()))
+                .into_iter()
+                .map(str::to_string)
+                .collect();
+        let name = if name.chars().count() > sculpt_topo::HINTED_NAME_LEN {
+            let short: String = name.chars().take(sculpt_topo::HINTED_NAME_LEN).collect();
+            format!("{short}…")
+        } else {
+            name.to_string()
+        };
+        Refusal::UnknownViaPoint { name, closest }
+    })
+}
+
+/// A recommendation by names as advice of `world`'s learner on `graph`: a
+/// pair must be applicable; a state must exist and not be where its path
+/// starts (`from`, else `start`). Whether a recommended state can be
+/// reached is the learner's to say (it plans the path).
+pub fn resolve(
+    world: &World,
+    graph: &Graph,
+    start: StateId,
+    request: &Recommendation,
+) -> Result<Advice, Refusal> {
+    match request {
+        Recommendation::Pair { state, action } => {
+            let (s, t) = (via_point(world, state)?, via_point(world, action)?);
+            if graph.pair(s, t).is_none() {
+                return Err(Refusal::not_applicable(world, graph, s, t));
+            }
+            Ok(Advice::Pair {
+                state: s,
+                target: t,
+            })
+        }
+        Recommendation::State { state, from } => {
+            let s = via_point(world, state)?;
+            let f = from.as_deref().map(|f| via_point(world, f)).transpose()?;
+            if f.unwrap_or(start) == s {
+                return Err(Refusal::EmptyRecommendation {
+                    state: state.clone(),
+                });
+            }
+            Ok(Advice::State { state: s, from: f })
         }
     }
 }

@@ -63,7 +63,8 @@ mod write;
 
 pub use crate::builder::ScenarioBuilder;
 pub use crate::by_name::{
-    NamedCheck, NamedStep, Neutralised, Observed, OutsideBounds, Recommendation, Route, RouteEnd,
+    NamedCheck, NamedStep, Neutralised, Observed, OutsideBounds, Recommendation, Refusal, Route,
+    RouteEnd,
 };
 pub use crate::error::{Cause, Location, Problem, ScenarioError};
 

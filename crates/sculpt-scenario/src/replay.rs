@@ -163,25 +163,29 @@ impl Scenario {
                 ),
                 "advise a via-point the agent can reach from where it is (StateFrom names where that is)",
             ),
-            LearnError::Advice(AdviceError::NotApplicable { state, target }) => places.invalid(
-                &at,
-                crate::error::Problem::NotApplicable {
+            LearnError::Advice(AdviceError::NotApplicable { state, target }) => {
+                let applicable: Vec<String> = self
+                    .graph
+                    .targets(StateId(state))
+                    .iter()
+                    .map(|&t| name(t))
+                    .collect();
+                let refusal = crate::Refusal::NotApplicable {
                     state: name(state),
                     action: name(target),
-                    applicable: self
-                        .graph
-                        .targets(StateId(state))
-                        .iter()
-                        .map(|&t| name(t))
-                        .collect(),
-                },
-                format!(
-                    "action a^{} is not applicable at via-point {}",
-                    name(target),
-                    name(state)
-                ),
-                "",
-            ),
+                    applicable: applicable.clone(),
+                };
+                places.invalid(
+                    &at,
+                    crate::error::Problem::NotApplicable {
+                        state: name(state),
+                        action: name(target),
+                        applicable,
+                    },
+                    refusal.message(),
+                    refusal.hint(),
+                )
+            }
             e => places.learn(e),
         }
     }

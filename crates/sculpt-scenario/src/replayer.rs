@@ -61,18 +61,46 @@ impl<'s> Replayer<'s> {
     /// [`ScenarioError::Learn`] or [`ScenarioError::World`] if the learner,
     /// the known P or the simulator cannot be made.
     pub fn new(scenario: &'s Scenario) -> Result<Replayer<'s>, ScenarioError> {
+        Replayer::with_learning(
+            scenario,
+            scenario.params,
+            scenario.model.clone(),
+            scenario.seed,
+        )
+    }
+
+    /// As [`Replayer::new`], with the learner at other parameters (a
+    /// composite reward built at another γ), another reward model (the
+    /// unbounded baseline) and another simulator seed; everything else —
+    /// the task, P known or learnt with its prior and exploration schedule
+    /// — is the scenario's.
+    ///
+    /// # Errors
+    /// As [`Replayer::new`], and [`ScenarioError::Learn`] for parameters
+    /// out of range.
+    pub fn with_learning(
+        scenario: &'s Scenario,
+        params: sculpt_learn::LearnParams,
+        model: sculpt_advice::RewardModel,
+        seed: u64,
+    ) -> Result<Replayer<'s>, ScenarioError> {
         let places = scenario.places();
         let fail = |e: LearnError| places.learn(e);
-        let learner = scenario.learner().map_err(fail)?;
+        let learner = TaskLearner::new(&scenario.graph, scenario.task.clone(), params, model)
+            .map_err(fail)?;
         let known = match scenario.probabilities {
             ProbabilitySource::Known => Some(scenario.known_probabilities()?),
             ProbabilitySource::Learnt { .. } => None,
         };
-        let (prior, schedule) = match &scenario.probabilities {
+        let (prior, mut schedule) = match &scenario.probabilities {
             ProbabilitySource::Learnt { prior, explore } => (*prior, *explore),
             ProbabilitySource::Known => ((1.0, 1.0), ExploreParams::DEFAULT),
         };
-        let sim = Simulator::new(&scenario.world, scenario.execution.clone(), scenario.seed)
+        if seed != scenario.seed {
+            // Its own stream, derived as the scenario's is from its seed.
+            schedule.seed = seed ^ crate::build::learning::EXPLORE_STREAM;
+        }
+        let sim = Simulator::new(&scenario.world, scenario.execution.clone(), seed)
             .map_err(|e| places.world(e))?;
         let counts = Counts::new(&scenario.graph, prior.0, prior.1).map_err(fail)?;
         let exploration =

@@ -3,7 +3,7 @@
 use schemars::JsonSchema;
 use sculpt_grid::GridError;
 use sculpt_learn::LearnError;
-use sculpt_scenario::ScenarioError;
+use sculpt_scenario::{Refusal, ScenarioError};
 use sculpt_topo::TopoError;
 use serde::Serialize;
 
@@ -22,7 +22,7 @@ pub enum SessionError {
         known: Vec<String>,
     },
     /// The recommended pair's action is not applicable at its state.
-    #[error("action a^{to} is not applicable at via-point {from}: they share no map region (applicable at {from}: {})", applicable_text(.applicable))]
+    #[error("{}", not_applicable_text(from, to, applicable))]
     NotApplicable {
         /// The state.
         from: String,
@@ -147,15 +147,34 @@ pub enum InvalidEdit {
     TargetIsStart(String),
 }
 
-fn applicable_text(names: &[String]) -> String {
-    if names.is_empty() {
-        "none".into()
-    } else {
-        names
-            .iter()
-            .map(|n| format!("a^{n}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+/// The one rendering of the refusal ([`Refusal`]'s).
+fn not_applicable_text(from: &str, to: &str, applicable: &[String]) -> String {
+    Refusal::NotApplicable {
+        state: from.to_string(),
+        action: to.to_string(),
+        applicable: applicable.to_vec(),
+    }
+    .to_string()
+}
+
+impl From<Refusal> for SessionError {
+    fn from(r: Refusal) -> SessionError {
+        match r {
+            Refusal::UnknownViaPoint { name, closest } => SessionError::UnknownViaPoint {
+                name,
+                known: closest,
+            },
+            Refusal::NotApplicable {
+                state,
+                action,
+                applicable,
+            } => SessionError::NotApplicable {
+                from: state,
+                to: action,
+                applicable,
+            },
+            Refusal::EmptyRecommendation { state } => SessionError::EmptyRecommendation { state },
+        }
     }
 }
 

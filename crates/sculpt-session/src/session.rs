@@ -1,7 +1,5 @@
 //! The session: one checkpoint of the replayer per timeline step.
 
-use std::collections::HashMap;
-
 use sculpt_advice::{Advice, AdviceError, PairId, StateId};
 use sculpt_learn::{LearnError, PathEnd};
 use sculpt_scenario::{
@@ -119,7 +117,6 @@ pub struct Session<'s> {
     world_revision: u64,
     previous_route: Option<Route>,
     world: WorldView,
-    index: HashMap<String, StateId>,
 }
 
 impl<'s> Session<'s> {
@@ -135,13 +132,6 @@ impl<'s> Session<'s> {
         opening: Opening,
         limits: &SessionLimits,
     ) -> Result<Session<'s>, SessionError> {
-        let index = scenario
-            .world()
-            .via_points()
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.name.clone(), StateId(i as u32)))
-            .collect();
         check_budgets(scenario, opening, limits)?;
         let mut replayer = Replayer::new(scenario)?;
         replayer.keep_phases(false);
@@ -158,7 +148,6 @@ impl<'s> Session<'s> {
             world_revision: 0,
             previous_route: None,
             world: crate::draft::world_view(scenario.world()),
-            index,
         };
         let groups = match opening {
             Opening::Fresh => vec![vec![Step::Converge("initial".into())]],
@@ -581,36 +570,14 @@ impl<'s> Session<'s> {
         self.scenario.state_name(s)
     }
 
-    fn state(&self, name: &str) -> Result<StateId, SessionError> {
-        self.index
-            .get(name)
-            .copied()
-            .ok_or_else(|| unknown(name, self.index.keys()))
-    }
-
     fn resolve(&self, request: &Recommendation) -> Result<Advice, SessionError> {
-        match request {
-            Recommendation::Pair { state, action } => {
-                let (s, t) = (self.state(state)?, self.state(action)?);
-                if self.scenario.graph().pair(s, t).is_none() {
-                    return Err(self.not_applicable(s, t));
-                }
-                Ok(Advice::Pair {
-                    state: s,
-                    target: t,
-                })
-            }
-            Recommendation::State { state, from } => {
-                let s = self.state(state)?;
-                let f = from.as_deref().map(|f| self.state(f)).transpose()?;
-                if f.unwrap_or(self.scenario.task().start) == s {
-                    return Err(SessionError::EmptyRecommendation {
-                        state: state.clone(),
-                    });
-                }
-                Ok(Advice::State { state: s, from: f })
-            }
-        }
+        sculpt_scenario::by_name::resolve(
+            self.scenario.world(),
+            self.scenario.graph(),
+            self.scenario.task().start,
+            request,
+        )
+        .map_err(SessionError::from)
     }
 
     fn request_of(&self, advice: &Advice) -> Recommendation {
@@ -618,17 +585,8 @@ impl<'s> Session<'s> {
     }
 
     fn not_applicable(&self, s: StateId, t: StateId) -> SessionError {
-        SessionError::NotApplicable {
-            from: self.name(s).to_string(),
-            to: self.name(t).to_string(),
-            applicable: self
-                .scenario
-                .graph()
-                .targets(s)
-                .iter()
-                .map(|&x| self.name(StateId(x)).to_string())
-                .collect(),
-        }
+        sculpt_scenario::Refusal::not_applicable(self.scenario.world(), self.scenario.graph(), s, t)
+            .into()
     }
 
     /// The learner's refusal: of a person's step, by names; of a step of a

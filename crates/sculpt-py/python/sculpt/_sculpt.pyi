@@ -5,10 +5,29 @@ Checked against the built module by mypy's ``stubtest`` in CI.
 """
 
 from os import PathLike
-from typing import Any
+from typing import Any, final
+
+from typing_extensions import Self
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "Scenario",
+    "Learner",
+    "EnvCore",
+    "VecEnvCore",
+    "CompositeReward",
+    "reproduce_paper",
+    "bundled_path",
+    "render_ansi",
+    "render_rgb",
+    "sweep_manifest",
+    "sweep_shard",
+    "sweep_merge",
+    "bundled_sweep_path",
+    "__version__",
+]
 
 __version__: str
 
@@ -21,6 +40,7 @@ from .types import (
     SafeDiscounts,
 )
 
+@final
 class Scenario:
     """A scenario: a world, a task, how learning runs, how advice becomes
     reward, a timeline and its expectations (docs/scenarios.md)."""
@@ -59,10 +79,11 @@ class Scenario:
         """Replays the timeline; the report as ``cargo xtask run --json``
         writes it (schema: docs/json-schema.json)."""
 
+@final
 class Learner:
     """LEARN-WITH-USER-REWARDS on a scenario's graph, ``P`` known."""
 
-    def __init__(self, scenario: Scenario) -> None: ...
+    def __new__(cls, scenario: Scenario) -> Self: ...
     def run(self) -> RunReport:
         """Sweeps to the tolerance (or the sweep budget)."""
     def sweep(self, n: int) -> None:
@@ -94,20 +115,20 @@ class Learner:
     @property
     def sweeps(self) -> int: ...
 
+@final
 class CompositeReward:
     """The composite reward ``r_τ + r_v`` frozen after advice, built at one
     discount: safe for agents whose discount lies in ``safe_discounts``."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         scenario: Scenario,
         advice: list[tuple[str, str]] = ...,
         gamma: float | None = None,
-        rewards: RewardsName = "paper",
+        rewards: RewardsName | None = None,
         explore: int = 0,
-        epsilon: float = 0.2,
         seed: int | None = None,
-    ) -> None: ...
+    ) -> Self: ...
     def reward(self, state: str | int, action: str | int) -> float:
         """``r_τ + r_v`` of a pair (names or indices)."""
     def user_reward_of(self, state: str | int, action: str | int) -> float:
@@ -143,10 +164,11 @@ class CompositeReward:
     def guarantee(self, gamma: float | None = None) -> Guarantee:
         """The guarantee for an agent at ``gamma`` (default: the built γ)."""
 
+@final
 class EnvCore:
     """One robot in the seeded simulator (the Gymnasium env's core)."""
 
-    def __init__(self, scenario: Scenario, seed: int | None = None) -> None: ...
+    def __new__(cls, scenario: Scenario, seed: int | None = None) -> Self: ...
     def reset(self, seed: int | None = None) -> int: ...
     def step(self, action: int) -> tuple[int, float, bool, bool, bool]:
         """``(state, reward, terminated, success, invalid)``."""
@@ -163,17 +185,18 @@ class EnvCore:
     def pair_of(self, state: int, action: int) -> int | None: ...
     def is_goal(self, state: int) -> bool: ...
 
+@final
 class VecEnvCore:
     """A batch of robots stepped in Rust in one call (the vector envs' core)."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         scenario: Scenario,
         max_episode_steps: int,
         seeds: list[int],
         same_step: bool = False,
         user_reward: list[float] | None = None,
-    ) -> None: ...
+    ) -> Self: ...
     def reset(self, obs: npt.NDArray[np.int64], seeds: list[int] | None = None) -> None: ...
     def step(
         self,

@@ -166,7 +166,7 @@ class SculptVectorEnv(VectorEnv):
     ``"invalid_action"`` and ``"success"`` arrays, each with Gymnasium's
     ``"_key"`` mask (every environment reports every key);
     ``action_masks()`` gives the ``(N, k)`` bool masks. ``render_mode``
-    ``"ansi"`` or ``"rgb_array"`` renders each robot where it is (a list of
+    ``"ansi"`` or ``"rgb_array"`` renders each robot where it is (a tuple of
     frames; the single environment also draws its route).
     """
 
@@ -276,12 +276,13 @@ class SculptVectorEnv(VectorEnv):
             infos,
         )
 
-    def render(self) -> list[str] | list[np.ndarray] | None:
-        """Each robot where it is: a list of ``num_envs`` frames."""
+    def render(self) -> tuple[Any, ...] | None:
+        """Each robot where it is: a tuple of ``num_envs`` frames (Gymnasium's
+        vector convention)."""
         if self.render_mode == "ansi":
-            return [_sculpt.render_ansi(self.scenario, int(s), [int(s)]) for s in self._obs]
+            return tuple(_sculpt.render_ansi(self.scenario, int(s), [int(s)]) for s in self._obs)
         if self.render_mode == "rgb_array":
-            return [_sculpt.render_rgb(self.scenario, int(s), [int(s)]) for s in self._obs]
+            return tuple(_sculpt.render_rgb(self.scenario, int(s), [int(s)]) for s in self._obs)
         return None
 
 

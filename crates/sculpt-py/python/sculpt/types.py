@@ -74,7 +74,7 @@ class Guarantee(TypedDict):
 
     gamma: float
     built_at: float
-    rewards: RewardsName
+    rewards: str
     route: list[str]
     route_end: RouteEndKind
     loop_free: bool

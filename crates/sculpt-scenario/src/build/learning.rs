@@ -2,6 +2,10 @@
 
 use sculpt_advice::RewardModel;
 use sculpt_learn::{ExploreParams, LearnError, LearnParams, Update};
+
+/// Mixed into a scenario's seed for its exploration's ε-greedy stream (the
+/// simulator uses the seed itself).
+pub(crate) const EXPLORE_STREAM: u64 = 0x9E37_79B9_7F4A_7C15;
 use sculpt_topo::{ExecutionModel, TopoError, World};
 
 use super::finite;
@@ -140,7 +144,7 @@ fn learnt(
         max_steps: *max_steps,
         sweeps_per_step: *sweeps_per_step,
         // Its own stream: the simulator uses `seed` itself.
-        seed: seed ^ 0x9E37_79B9_7F4A_7C15,
+        seed: seed ^ EXPLORE_STREAM,
     };
     Ok(ProbabilitySource::Learnt {
         prior: *prior,

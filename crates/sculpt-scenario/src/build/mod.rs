@@ -1,7 +1,7 @@
 //! RON DTOs → a validated [`Scenario`], every error at the value it is
 //! about.
 
-mod learning;
+pub(crate) mod learning;
 mod task;
 pub(crate) mod timeline;
 mod world;
@@ -92,21 +92,6 @@ impl Names<'_> {
             .collect()
     }
 
-    /// The actions applicable at `s`, as `a^x, a^y`.
-    pub fn applicable(&self, s: StateId) -> String {
-        let names: Vec<String> = self
-            .graph
-            .targets(s)
-            .iter()
-            .map(|&t| format!("a^{}", self.name(StateId(t))))
-            .collect();
-        if names.is_empty() {
-            "none".into()
-        } else {
-            names.join(", ")
-        }
-    }
-
     /// The pair `(a, a^b)`, written at `path`, if applicable.
     pub fn pair(
         &self,
@@ -117,6 +102,11 @@ impl Names<'_> {
             return Ok((a, b));
         }
         let (an, bn) = (self.name(a), self.name(b));
+        let refusal = crate::Refusal::NotApplicable {
+            state: an.to_string(),
+            action: bn.to_string(),
+            applicable: self.applicable_names(a),
+        };
         Err(self.places.invalid(
             path,
             crate::error::Problem::NotApplicable {
@@ -124,8 +114,8 @@ impl Names<'_> {
                 action: bn.to_string(),
                 applicable: self.applicable_names(a),
             },
-            format!("action a^{bn} is not applicable at via-point {an}: they share no map region"),
-            format!("applicable at {an}: {}", self.applicable(a)),
+            refusal.message(),
+            refusal.hint(),
         ))
     }
 }
