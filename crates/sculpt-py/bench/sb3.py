@@ -71,7 +71,10 @@ def main() -> None:
     paper = sculpt.Scenario.bundled("paper")
     reward = sculpt.CompositeReward(paper, advice=ADVICE, gamma=0.99)
     out: dict[str, dict[str, float]] = {}
-    for name, make in venvs(args.num_envs, paper, reward).items():
+    engines = venvs(args.num_envs, paper, reward)
+    # Warm torch up first, so that neither engine pays for it.
+    ppo_steps(engines["DummyVecEnv"](), 2 * 256 * args.num_envs)
+    for name, make in engines.items():
         out[name] = {
             "raw env steps/s": raw_steps(make(), args.raw),
             "MaskablePPO timesteps/s": ppo_steps(make(), args.steps),

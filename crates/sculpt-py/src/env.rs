@@ -174,6 +174,10 @@ pub struct VecEnvCore {
     user_reward: Option<Vec<f64>>,
 }
 
+/// Batches of at least this many environments are stepped in parallel
+/// (rayon); smaller ones on the calling thread.
+const PARALLEL_FROM: usize = 512;
+
 /// The buffers one batched step writes.
 struct Out<'a> {
     obs: &'a mut [i64],
@@ -316,8 +320,31 @@ impl VecEnvCore {
         let (layout, max_steps, mode) = (&*self.layout, self.max_steps, self.mode);
         let user = self.user_reward.as_deref();
         let episodes = &mut self.episodes;
+        let one = |sim: &mut Simulator<'_>, ep: &mut Episode, a: i64, slots: Slots<'_>| {
+            let r = layout.advance(sim, ep, a, max_steps, mode, user)?;
+            write(r, slots);
+            Ok::<(), sculpt_learn::LearnError>(())
+        };
         let result: Result<(), sculpt_learn::LearnError> = py.detach(|| {
             self.sims.with_dependent_mut(|_, sims| {
+                if n < PARALLEL_FROM {
+                    // A small batch steps in a few microseconds: waking
+                    // rayon's pool would cost more, and its spinning workers
+                    // would take the cores from the learner (torch).
+                    for i in 0..n {
+                        let slots = (
+                            &mut out.obs[i],
+                            &mut out.reward[i],
+                            &mut out.terminated[i],
+                            &mut out.truncated[i],
+                            &mut out.invalid[i],
+                            &mut out.success[i],
+                            &mut out.terminal[i],
+                        );
+                        one(&mut sims[i], &mut episodes[i], actions[i], slots)?;
+                    }
+                    return Ok(());
+                }
                 let slots = out
                     .obs
                     .par_iter_mut()
@@ -333,11 +360,7 @@ impl VecEnvCore {
                     .zip(actions.par_iter())
                     .zip(slots)
                     .with_min_len(64)
-                    .try_for_each(|(((sim, ep), &a), slots): (_, Slots<'_>)| {
-                        let one = layout.advance(sim, ep, a, max_steps, mode, user)?;
-                        write(one, slots);
-                        Ok(())
-                    })
+                    .try_for_each(|(((sim, ep), &a), slots): (_, Slots<'_>)| one(sim, ep, a, slots))
             })
         });
         result.map_err(runtime)

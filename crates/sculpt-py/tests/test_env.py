@@ -287,3 +287,23 @@ def test_the_vector_env_renders():
     assert len(frames) == 3 and frames[0].shape == (200, 200, 3)
     with pytest.raises(ValueError, match="render_mode"):
         sculpt.SculptVectorEnv(2, "paper", render_mode="human")
+
+
+def test_a_large_batch_steps_in_parallel_as_single_envs(paper):
+    # From 512 environments on, the batch is stepped by rayon's pool; below,
+    # on the calling thread. Both give what single environments give.
+    n = 600
+    venv = sculpt.SculptVectorEnv(n, paper)
+    singles = [sculpt.SculptEnv(paper) for _ in range(n)]
+    obs, _ = venv.reset(seed=3)
+    for i, e in enumerate(singles):
+        e.reset(seed=3 + i)
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        acts = rng.integers(0, venv.single_action_space.n, size=n)
+        obs, rew, term, _, info = venv.step(acts)
+        for i, e in enumerate(singles):
+            o, r, t, _, inf = e.step(int(acts[i]))
+            assert (obs[i], rew[i], term[i], info["success"][i]) == (o, r, t, inf["success"])
+        if term.any():
+            break
