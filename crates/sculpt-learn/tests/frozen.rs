@@ -31,6 +31,8 @@ struct Case {
     goal: StateId,
     gamma: f64,
     advice: Vec<(StateId, u32)>,
+    /// Potential shaping (a failure reward) instead of the paper's model.
+    shaping: bool,
 }
 
 fn arb_case() -> impl Strategy<Value = Case> {
@@ -39,8 +41,9 @@ fn arb_case() -> impl Strategy<Value = Case> {
         let probs = proptest::collection::vec(0.05f64..=1.0, n * n);
         let advice = proptest::collection::vec((0..n, 0..n), 0..6);
         let gammas = prop_oneof![Just(0.9), 0.3f64..0.99];
-        (Just(n), edges, probs, 0..n, 0..n, gammas, advice).prop_map(
-            |(n, edges, probs, start, goal, gamma, raw)| {
+        let shaping = proptest::bool::weighted(0.25);
+        (Just(n), edges, probs, 0..n, 0..n, gammas, advice, shaping).prop_map(
+            |(n, edges, probs, start, goal, gamma, raw, shaping)| {
                 let adj: Vec<Vec<u32>> = (0..n)
                     .map(|s| {
                         (0..n)
@@ -71,6 +74,7 @@ fn arb_case() -> impl Strategy<Value = Case> {
                     goal: StateId(goal as u32),
                     gamma,
                     advice,
+                    shaping,
                 }
             },
         )
@@ -80,6 +84,11 @@ fn arb_case() -> impl Strategy<Value = Case> {
 /// Converges the learner at the case's γ with its advice (each followed by
 /// a convergence) and freezes it. `None` where the budget ran out.
 fn frozen(case: &Case) -> Option<FrozenReward> {
+    frozen_with_values(case).map(|(f, _)| f)
+}
+
+/// As [`frozen`], with the learner's own `V` per state.
+fn frozen_with_values(case: &Case) -> Option<(FrozenReward, Vec<f64>)> {
     let p = Probabilities::new(&case.graph, case.p.clone()).unwrap();
     let params = LearnParams {
         gamma: case.gamma,
@@ -87,7 +96,12 @@ fn frozen(case: &Case) -> Option<FrozenReward> {
         ..LearnParams::PAPER
     };
     let task = Task::reach(case.start, case.goal);
-    let mut l = TaskLearner::new(&case.graph, task, params, RewardModel::Paper).unwrap();
+    let model = if case.shaping {
+        RewardModel::Potential { k: 0.5 }
+    } else {
+        RewardModel::Paper
+    };
+    let mut l = TaskLearner::new(&case.graph, task, params, model).unwrap();
     let mut converged = l.run(&p).unwrap().converged;
     for &(s, t) in &case.advice {
         l.advise(
@@ -100,7 +114,10 @@ fn frozen(case: &Case) -> Option<FrozenReward> {
         .unwrap();
         converged &= l.run(&p).unwrap().converged;
     }
-    converged.then(|| FrozenReward::of(&l, &p).unwrap())
+    let values = (0..case.graph.states() as u32)
+        .map(|s| l.v(StateId(s)))
+        .collect();
+    converged.then(|| (FrozenReward::of(&l, &p).unwrap(), values))
 }
 
 /// Value iteration of the frozen MDP (an independent implementation:
@@ -122,7 +139,8 @@ fn value_iteration(f: &FrozenReward, gamma: f64) -> Vec<f64> {
                     let pk = f.probabilities().as_slice()[k];
                     let t = g.target(sculpt_advice::PairId(k as u32)).get();
                     let r = f.task_reward()[k] + f.user_reward()[k];
-                    pk * (r + gamma * v[t]) + (1.0 - pk) * gamma * v[s]
+                    let fail = f.failure_reward()[k];
+                    pk * (r + gamma * v[t]) + (1.0 - pk) * (fail + gamma * v[s])
                 })
                 .fold(f64::NEG_INFINITY, f64::max);
         }
@@ -155,8 +173,23 @@ proptest! {
     }
 
     #[test]
+    fn at_its_own_gamma_the_frozen_optimum_is_the_learners_fixed_point(case in arb_case()) {
+        let Some((f, learner_v)) = frozen_with_values(&case) else { return Ok(()) };
+        let exact = f.loop_free_at(case.gamma).unwrap();
+        for (s, (a, b)) in exact.values.iter().zip(&learner_v).enumerate() {
+            prop_assert!((a - b).abs() <= 1e-7 * (1.0 + b.abs()),
+                "state {s}: frozen {a}, learner {b} (shaping: {})", case.shaping);
+        }
+    }
+
+    #[test]
     fn a_reward_frozen_at_gamma_is_loop_free_at_gamma(case in arb_case()) {
         let Some(f) = frozen(&case) else { return Ok(()) };
+        if case.shaping {
+            // Shaping keeps the optimal policy, not the set of states with
+            // V > 0 (V − Φ): the loop-free claim is the paper model's.
+            return Ok(());
+        }
         let check = f.loop_free_at(case.gamma).unwrap();
         prop_assert!(check.loop_free(), "built at γ = {}: {:?}", case.gamma, check.failing);
         let safe = f.safe_discounts();
@@ -166,6 +199,9 @@ proptest! {
     #[test]
     fn the_safe_interval_is_tight_where_it_ends_inside(case in arb_case()) {
         let Some(f) = frozen(&case) else { return Ok(()) };
+        if case.shaping {
+            return Ok(());
+        }
         let safe = f.safe_discounts();
         let (lo, hi) = safe.interval.expect("loop-free at the built γ");
         prop_assert!(lo <= case.gamma && case.gamma <= hi);
@@ -249,4 +285,60 @@ fn on_the_paper_world_the_reward_built_at_0_9_loops_at_0_99_and_at_0_05() {
         "{safe:?}"
     );
     assert!(safe.fails_below.is_some() && safe.fails_above.is_some());
+}
+
+#[test]
+fn potential_shaping_pays_its_failure_reward_and_the_interval_prints() {
+    // 0 → 1 → 2 (goal), P = ½ everywhere: a failure at s earns (γ − 1) Φ(s).
+    let g = sculpt_advice::Graph::from_adjacency(&[vec![1], vec![0, 2], vec![]]).unwrap();
+    let p = Probabilities::new(&g, vec![0.5; g.pair_count()]).unwrap();
+    let mut l = TaskLearner::new(
+        &g,
+        Task::reach(StateId(0), StateId(2)),
+        LearnParams {
+            tolerance: 1e-13,
+            ..LearnParams::PAPER
+        },
+        RewardModel::Potential { k: 0.5 },
+    )
+    .unwrap();
+    // Back from 1 to 0: the advised pair is not a goal transition.
+    l.advise(
+        &Advice::Pair {
+            state: StateId(1),
+            target: StateId(0),
+        },
+        &p,
+    )
+    .unwrap();
+    assert!(l.run(&p).unwrap().converged);
+    let f = FrozenReward::of(&l, &p).unwrap();
+    let fail: Vec<f64> = (0..g.pair_count())
+        .map(|k| l.failure_reward(sculpt_advice::PairId(k as u32)))
+        .collect();
+    assert_eq!(f.failure_reward(), &fail[..]);
+    for k in 0..g.pair_count() {
+        let id = sculpt_advice::PairId(k as u32);
+        assert_eq!(f.composite(id), l.task_reward(id) + l.user_reward(id));
+        assert_eq!(f.user_reward()[k], l.user_reward(id));
+    }
+    assert!(f.user_reward().iter().any(|&x| x != 0.0));
+    assert!(fail.iter().any(|&x| x != 0.0), "{fail:?}");
+    let exact = f.loop_free_at(0.9).unwrap();
+    for s in 0..3u32 {
+        let (a, b) = (exact.values[s as usize], l.v(StateId(s)));
+        assert!((a - b).abs() < 1e-9, "state {s}: {a} against {b}");
+    }
+    let safe = f.safe_discounts();
+    let text = safe.to_string();
+    let (lo, hi) = safe.interval.unwrap();
+    assert_eq!(text, format!("[{lo}, {hi}] (built at 0.9)"));
+    let none = sculpt_learn::SafeDiscounts {
+        interval: None,
+        ..safe
+    };
+    assert_eq!(
+        none.to_string(),
+        "none: it loops at the γ it was built at (0.9)"
+    );
 }
