@@ -285,6 +285,9 @@ fn on_the_paper_world_the_reward_built_at_0_9_loops_at_0_99_and_at_0_05() {
         "{safe:?}"
     );
     assert!(safe.fails_below.is_some() && safe.fails_above.is_some());
+    // Every lattice point from the built one outwards, each once: the built
+    // γ, 8999 down to 836 (the first that loops) and 9001 up to 9671.
+    assert_eq!(safe.checks, 1 + (8999 - 836 + 1) + (9671 - 9001 + 1));
 }
 
 #[test]
