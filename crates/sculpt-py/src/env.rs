@@ -317,51 +317,16 @@ impl VecEnvCore {
         ] {
             check_len(name, len, n)?;
         }
-        let (layout, max_steps, mode) = (&*self.layout, self.max_steps, self.mode);
-        let user = self.user_reward.as_deref();
-        let episodes = &mut self.episodes;
-        let one = |sim: &mut Simulator<'_>, ep: &mut Episode, a: i64, slots: Slots<'_>| {
-            let r = layout.advance(sim, ep, a, max_steps, mode, user)?;
-            write(r, slots);
-            Ok::<(), sculpt_learn::LearnError>(())
+        let batch = Batch {
+            layout: &self.layout,
+            max_steps: self.max_steps,
+            mode: self.mode,
+            user: self.user_reward.as_deref(),
         };
-        let result: Result<(), sculpt_learn::LearnError> = py.detach(|| {
-            self.sims.with_dependent_mut(|_, sims| {
-                if n < PARALLEL_FROM {
-                    // A small batch steps in a few microseconds: waking
-                    // rayon's pool would cost more, and its spinning workers
-                    // would take the cores from the learner (torch).
-                    for i in 0..n {
-                        let slots = (
-                            &mut out.obs[i],
-                            &mut out.reward[i],
-                            &mut out.terminated[i],
-                            &mut out.truncated[i],
-                            &mut out.invalid[i],
-                            &mut out.success[i],
-                            &mut out.terminal[i],
-                        );
-                        one(&mut sims[i], &mut episodes[i], actions[i], slots)?;
-                    }
-                    return Ok(());
-                }
-                let slots = out
-                    .obs
-                    .par_iter_mut()
-                    .zip(out.reward.par_iter_mut())
-                    .zip(out.terminated.par_iter_mut())
-                    .zip(out.truncated.par_iter_mut())
-                    .zip(out.invalid.par_iter_mut())
-                    .zip(out.success.par_iter_mut())
-                    .zip(out.terminal.par_iter_mut())
-                    .map(|((((((o, r), te), tr), iv), su), tm)| (o, r, te, tr, iv, su, tm));
-                sims.par_iter_mut()
-                    .zip(episodes.par_iter_mut())
-                    .zip(actions.par_iter())
-                    .zip(slots)
-                    .with_min_len(64)
-                    .try_for_each(|(((sim, ep), &a), slots): (_, Slots<'_>)| one(sim, ep, a, slots))
-            })
+        let episodes = &mut self.episodes;
+        let result = py.detach(|| {
+            self.sims
+                .with_dependent_mut(|_, sims| batch.run(sims, episodes, actions, out))
         });
         result.map_err(runtime)
     }
@@ -404,6 +369,76 @@ impl VecEnvCore {
     #[getter]
     fn states(&self) -> usize {
         self.layout.states()
+    }
+}
+
+/// What every environment of a batched step shares.
+struct Batch<'a> {
+    layout: &'a EnvLayout,
+    max_steps: u32,
+    mode: Autoreset,
+    user: Option<&'a [f64]>,
+}
+
+impl Batch<'_> {
+    fn one(
+        &self,
+        sim: &mut Simulator<'_>,
+        ep: &mut Episode,
+        action: i64,
+        slots: Slots<'_>,
+    ) -> Result<(), sculpt_learn::LearnError> {
+        let r = self
+            .layout
+            .advance(sim, ep, action, self.max_steps, self.mode, self.user)?;
+        write(r, slots);
+        Ok(())
+    }
+
+    /// Steps every environment into `out`: on the calling thread below
+    /// [`PARALLEL_FROM`] environments, else on rayon's pool.
+    fn run(
+        &self,
+        sims: &mut [Simulator<'_>],
+        episodes: &mut [Episode],
+        actions: &[i64],
+        out: Out<'_>,
+    ) -> Result<(), sculpt_learn::LearnError> {
+        let n = episodes.len();
+        if n < PARALLEL_FROM {
+            // A small batch steps in a few microseconds: waking rayon's
+            // pool would cost more, and its spinning workers would take
+            // the cores from the learner (torch).
+            for i in 0..n {
+                let slots = (
+                    &mut out.obs[i],
+                    &mut out.reward[i],
+                    &mut out.terminated[i],
+                    &mut out.truncated[i],
+                    &mut out.invalid[i],
+                    &mut out.success[i],
+                    &mut out.terminal[i],
+                );
+                self.one(&mut sims[i], &mut episodes[i], actions[i], slots)?;
+            }
+            return Ok(());
+        }
+        let slots = out
+            .obs
+            .par_iter_mut()
+            .zip(out.reward.par_iter_mut())
+            .zip(out.terminated.par_iter_mut())
+            .zip(out.truncated.par_iter_mut())
+            .zip(out.invalid.par_iter_mut())
+            .zip(out.success.par_iter_mut())
+            .zip(out.terminal.par_iter_mut())
+            .map(|((((((o, r), te), tr), iv), su), tm)| (o, r, te, tr, iv, su, tm));
+        sims.par_iter_mut()
+            .zip(episodes.par_iter_mut())
+            .zip(actions.par_iter())
+            .zip(slots)
+            .with_min_len(64)
+            .try_for_each(|(((sim, ep), &a), slots): (_, Slots<'_>)| self.one(sim, ep, a, slots))
     }
 }
 
