@@ -389,25 +389,8 @@ fn gamma_table(
             columns.push((g, r));
         }
     }
-    let strip = |scope: &str| scope.split(", R = ").next().unwrap_or(scope).to_string();
-    let mut rows: Vec<ScaleRow> = Vec::new();
-    for (i, f) in figures.iter().enumerate() {
-        for c in f.claims(s) {
-            let scope = strip(&c.scope);
-            let j = match rows.iter().position(|r| r.id == c.id) {
-                Some(j) => j,
-                None => {
-                    rows.push(ScaleRow {
-                        id: c.id,
-                        scope,
-                        verdicts: vec![None; figures.len()],
-                    });
-                    rows.len() - 1
-                }
-            };
-            rows[j].verdicts[i] = Some(c.verdict);
-        }
-    }
+    let claims: Vec<Vec<Claim>> = figures.iter().map(|f| f.claims(s)).collect();
+    let rows = verdict_rows(&claims.iter().map(Vec::as_slice).collect::<Vec<_>>());
     Ok(GammaTable {
         columns,
         rows,
@@ -637,10 +620,17 @@ fn adversarial_claim(a: &PhaseRecord, optimal: f64, r: f64) -> Claim {
 }
 
 fn scale_table(scales: &[AtScale]) -> Vec<ScaleRow> {
+    let columns: Vec<&[Claim]> = scales.iter().map(|sc| sc.claims.as_slice()).collect();
+    verdict_rows(&columns)
+}
+
+/// One row per claim (by id and scope without its `R`), its verdict in
+/// each column of claims.
+fn verdict_rows(columns: &[&[Claim]]) -> Vec<ScaleRow> {
     let strip = |scope: &str| scope.split(", R = ").next().unwrap_or(scope).to_string();
     let mut rows: Vec<ScaleRow> = Vec::new();
-    for (i, sc) in scales.iter().enumerate() {
-        for c in &sc.claims {
+    for (i, claims) in columns.iter().enumerate() {
+        for c in *claims {
             let scope = strip(&c.scope);
             let row = match rows
                 .iter_mut()
@@ -651,7 +641,7 @@ fn scale_table(scales: &[AtScale]) -> Vec<ScaleRow> {
                     rows.push(ScaleRow {
                         id: c.id,
                         scope,
-                        verdicts: vec![None; scales.len()],
+                        verdicts: vec![None; columns.len()],
                     });
                     rows.last_mut().expect("just pushed")
                 }

@@ -743,31 +743,47 @@ impl<'g> TaskLearner<'g> {
     /// Follows the greedy policy from `from` until a goal, a repeated state
     /// (a loop) or a dead end.
     pub fn greedy_path(&self, from: StateId) -> GreedyPath {
-        let mut states = vec![from];
-        let mut seen = HashSet::from([from]);
-        let mut here = from;
-        loop {
-            if self.goal[here.get()] {
-                return GreedyPath {
-                    states,
-                    end: PathEnd::Goal,
-                };
-            }
-            let Some(k) = self.greedy_pair(here) else {
-                return GreedyPath {
-                    states,
-                    end: PathEnd::DeadEnd,
-                };
+        walk(
+            self.graph,
+            from,
+            |s| self.goal[s.get()],
+            |s| self.greedy_pair(s),
+        )
+    }
+}
+
+/// Follows `next` from `from` on `graph` until a goal, a repeated state (a
+/// loop) or a state where `next` gives no pair (a dead end).
+pub(crate) fn walk(
+    graph: &Graph,
+    from: StateId,
+    is_goal: impl Fn(StateId) -> bool,
+    next: impl Fn(StateId) -> Option<PairId>,
+) -> GreedyPath {
+    let mut states = vec![from];
+    let mut seen = HashSet::from([from]);
+    let mut here = from;
+    loop {
+        if is_goal(here) {
+            return GreedyPath {
+                states,
+                end: PathEnd::Goal,
             };
-            here = self.graph.target(k);
-            if !seen.insert(here) {
-                return GreedyPath {
-                    states,
-                    end: PathEnd::Loop(here),
-                };
-            }
-            states.push(here);
         }
+        let Some(k) = next(here) else {
+            return GreedyPath {
+                states,
+                end: PathEnd::DeadEnd,
+            };
+        };
+        here = graph.target(k);
+        if !seen.insert(here) {
+            return GreedyPath {
+                states,
+                end: PathEnd::Loop(here),
+            };
+        }
+        states.push(here);
     }
 }
 

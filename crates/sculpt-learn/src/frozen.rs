@@ -21,8 +21,6 @@
 //! failure reward (the agent retries or switches after a failure: both give
 //! this `V`, and the same greedy actions).
 
-use std::collections::HashSet;
-
 use sculpt_advice::{Graph, PairId, StateId};
 
 use crate::{GreedyPath, LearnError, PathEnd, Probabilities, TaskLearner};
@@ -391,31 +389,12 @@ impl FrozenReward {
     /// The greedy path of `check` (made by this reward) from `from`, until
     /// a goal, a repeated state or a state without actions.
     pub fn greedy_path(&self, check: &LoopCheck, from: StateId) -> GreedyPath {
-        let mut states = vec![from];
-        let mut seen = HashSet::from([from]);
-        let mut here = from;
-        loop {
-            if self.goal[here.get()] {
-                return GreedyPath {
-                    states,
-                    end: PathEnd::Goal,
-                };
-            }
-            let Some(k) = check.greedy[here.get()] else {
-                return GreedyPath {
-                    states,
-                    end: PathEnd::DeadEnd,
-                };
-            };
-            here = self.graph.target(k);
-            if !seen.insert(here) {
-                return GreedyPath {
-                    states,
-                    end: PathEnd::Loop(here),
-                };
-            }
-            states.push(here);
-        }
+        crate::engine::walk(
+            &self.graph,
+            from,
+            |s| self.goal[s.get()],
+            |s| check.greedy[s.get()],
+        )
     }
 
     /// The best pair at `s` under `v`: with `current`, it is kept unless

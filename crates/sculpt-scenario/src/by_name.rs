@@ -257,20 +257,27 @@ impl std::error::Error for Refusal {}
 /// The via-point called `name`, or [`Refusal::UnknownViaPoint`] with the
 /// closest names.
 pub fn via_point(world: &World, name: &str) -> Result<StateId, Refusal> {
-    world.via_point_id(name).map(|v| StateId(v.0)).map_err(|_| {
-        let closest =
-            sculpt_topo::closest_names(name, world.via_points().iter().map(|v| v.name.as_str()))
-                .into_iter()
-                .map(str::to_string)
-                .collect();
-        let name = if name.chars().count() > sculpt_topo::HINTED_NAME_LEN {
-            let short: String = name.chars().take(sculpt_topo::HINTED_NAME_LEN).collect();
-            format!("{short}…")
-        } else {
-            name.to_string()
-        };
-        Refusal::UnknownViaPoint { name, closest }
-    })
+    world
+        .via_point_id(name)
+        .map(|v| StateId(v.0))
+        .map_err(|_| unknown(name, world.via_points().iter().map(|v| v.name.as_str())))
+}
+
+/// [`Refusal::UnknownViaPoint`] of `name` among the `known` names: up to
+/// three close ones, and the name cut at `sculpt_topo::HINTED_NAME_LEN`
+/// characters.
+pub fn unknown<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Refusal {
+    let closest = sculpt_topo::closest_names(name, known)
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    let name = if name.chars().count() > sculpt_topo::HINTED_NAME_LEN {
+        let short: String = name.chars().take(sculpt_topo::HINTED_NAME_LEN).collect();
+        format!("{short}…")
+    } else {
+        name.to_string()
+    };
+    Refusal::UnknownViaPoint { name, closest }
 }
 
 /// A recommendation by names as advice of `world`'s learner on `graph`: a

@@ -836,15 +836,5 @@ fn check_budgets(
 /// ([`sculpt_topo::closest_names`]); a name too long to be a typo is
 /// shortened in the message.
 pub(crate) fn unknown<'a>(name: &str, known: impl Iterator<Item = &'a String>) -> SessionError {
-    let known: Vec<String> = sculpt_topo::closest_names(name, known.map(String::as_str))
-        .into_iter()
-        .map(str::to_string)
-        .collect();
-    let name = if name.chars().count() > sculpt_topo::HINTED_NAME_LEN {
-        let short: String = name.chars().take(sculpt_topo::HINTED_NAME_LEN).collect();
-        format!("{short}…")
-    } else {
-        name.to_string()
-    };
-    SessionError::UnknownViaPoint { name, known }
+    sculpt_scenario::by_name::unknown(name, known.map(String::as_str)).into()
 }
